@@ -1,0 +1,21 @@
+# liblpe: the language (parser, automata, analysis, presets) and signature storage.
+add_library(lpe
+    src/alphabet.cpp
+    src/analysis.cpp
+    src/check.cpp
+    src/compile.cpp
+    src/compiled_expression.cpp
+    src/diagnostic.cpp
+    src/dfa.cpp
+    src/expression.cpp
+    src/letter_classes.cpp
+    src/lexer.cpp
+    src/nfa.cpp
+    src/parser.cpp
+    src/path_notation.cpp
+    src/presets.cpp
+    src/trie.cpp
+)
+add_library(lpe::lpe ALIAS lpe)
+target_include_directories(lpe PUBLIC include PRIVATE src)
+target_link_libraries(lpe PRIVATE lpe_warnings)
