@@ -110,10 +110,12 @@ std::string label_test_string(const LabelTest& test) {
 }
 
 std::string vertex_test_string(const VertexTest& test) {
-    // Events without a scattering type read best as their bare letter.
+    // Events without a scattering type (C V L O B, alone or in a set) read best bare.
     const std::string events = event_mask_string(test.events);
+    constexpr std::uint8_t kScattering =
+        event_bit(EventType::Reflection) | event_bit(EventType::Transmission);
     if (test.labels.empty() && test.scatters == kAllScatters &&
-        (events == "." || (events.size() == 1 && !has_scatter(*event_from_letter(events[0]))))) {
+        (test.events == kAllEvents || (test.events & kScattering) == 0)) {
         return events;
     }
     std::string out = "<" + events + scatter_mask_string(test.scatters);

@@ -1,0 +1,33 @@
+// Printing diagnostics and resolving AOV arguments, shared by the lpe-comp subcommands.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lpe/analysis.h"
+#include "lpe/diagnostic.h"
+#include "lpe/expression.h"
+
+namespace lpe::app {
+
+/// Prints each diagnostic to stderr as "lpe-comp: error: WHERE:1:2: kind: message", with the
+/// source line, a caret and the notes.
+void print_diagnostics(std::string_view where,
+                       std::string_view source,
+                       const std::vector<Diagnostic>& diagnostics);
+
+/// Parses an expression argument, printing errors and warnings. nullopt on error.
+std::optional<Expression> parse_argument(std::string_view where, std::string_view text);
+
+/// Resolves "--aov NAME=EXPR" or "--aov PRESET" into a named expression; prints errors.
+std::optional<NamedExpression> parse_aov_argument(std::string_view argument);
+
+/// max_states from the options, or the library default when 0.
+std::size_t state_limit(std::size_t option);
+
+/// The string with JSON escapes applied, in double quotes.
+std::string json_string(std::string_view text);
+
+}  // namespace lpe::app
