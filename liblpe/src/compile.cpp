@@ -59,10 +59,10 @@ private:
 
     std::optional<Nfa::Fragment> build(Nfa& nfa, const Node& node) {
         // Thompson automata of repeated repeats grow multiplicatively; stop them early.
-        if (nfa.state_count() > 64 * m_max_states) {
+        if (nfa.state_count() > 16 * m_max_states) {
             return fail(with_span({Severity::Error, ErrorKind::TooManyStates,
                                    "the expression needs more than " +
-                                       std::to_string(64 * m_max_states) + " automaton states",
+                                       std::to_string(16 * m_max_states) + " automaton states",
                                    {}, {}},
                                   node));
         }

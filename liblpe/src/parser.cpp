@@ -200,6 +200,10 @@ private:
             return parse_repeated();
         }
         const Token caret = take();
+        const DepthGuard guard(*this, caret);
+        if (m_error) {
+            return {};
+        }
         if (!starts_unary(peek().kind)) {
             fail(ErrorKind::SyntaxError, "'^' has nothing to complement", caret.span,
                  {"'^' complements the item after it, as in ^(C<RD>.*)"});
@@ -244,6 +248,10 @@ private:
     Node parse_item() {
         if (peek().kind == TokenKind::LParen) {
             const Token open = take();
+            const DepthGuard guard(*this, open);
+            if (m_error) {
+                return {};
+            }
             if (peek().kind == TokenKind::RParen) {
                 fail(ErrorKind::EmptyGroup, "empty parentheses ()", join(open.span, peek().span));
                 return {};
@@ -283,6 +291,16 @@ private:
         }
         node.span = join(m_tokens[first].span, m_tokens[m_pos - 1].span);
         return node;
+    }
+
+    // Whether a `closer` token comes anywhere after the current one.
+    bool closes_later(TokenKind closer) const {
+        for (std::size_t i = m_pos; i < m_tokens.size(); ++i) {
+            if (m_tokens[i].kind == closer) {
+                return true;
+            }
+        }
+        return false;
     }
 
     void fail_unclosed(const Token& open, char closer) {
@@ -443,7 +461,9 @@ private:
             }
         }
         for (Member& m : *members) {
-            if (m.kind == Member::Kind::Tuple) {
+            const bool plain = m.tuple.labels.empty() &&
+                               ((m.tuple.scatters == kAllScatters) != (m.tuple.events == kAllEvents));
+            if (m.kind == Member::Kind::Tuple && !plain) {
                 predicate.any_of.push_back(std::move(m.tuple));
             }
         }
@@ -461,6 +481,21 @@ private:
         labels.mode = negated ? LabelTest::Mode::NoneOf : LabelTest::Mode::AnyOf;
         bool any = false;
         for (const Member& m : members) {
+            // A tuple that only names events (<L.>) or only scatterings (<.D>) folds like a letter.
+            const bool plain_events = m.kind == Member::Kind::Tuple && m.tuple.labels.empty() &&
+                                      m.tuple.scatters == kAllScatters && m.tuple.events != kAllEvents;
+            const bool plain_scatters = m.kind == Member::Kind::Tuple && m.tuple.labels.empty() &&
+                                        m.tuple.events == kAllEvents && m.tuple.scatters != kAllScatters;
+            if (kind == Member::Kind::Event && plain_events) {
+                events |= m.tuple.events;
+                any = true;
+                continue;
+            }
+            if (kind == Member::Kind::Scatter && plain_scatters) {
+                scatters |= m.tuple.scatters;
+                any = true;
+                continue;
+            }
             if (m.kind != kind) {
                 continue;
             }
@@ -494,7 +529,10 @@ private:
         Slot slot = Slot::Event;
         bool any_item = false;
         auto out_of_place = [&](const Token& token, bool is_event) {
-            if (slot == Slot::Event && !is_event) {
+            if (!closes_later(TokenKind::RAngle)) {
+                // Without a '>' anywhere after, the missing closer is the real mistake.
+                fail_unclosed(open, '>');
+            } else if (slot == Slot::Event && !is_event) {
                 fail(ErrorKind::BadTuple,
                      "'" + token.text + "' is a scattering type, but the first slot of a tuple "
                      "is the event type",
@@ -567,8 +605,12 @@ private:
                          token.span, {"put the quantifier after the '>'"});
                     return {};
                 default:
-                    fail(ErrorKind::SyntaxError,
-                         detail::describe(token) + " cannot appear inside a tuple", token.span);
+                    if (!closes_later(TokenKind::RAngle)) {
+                        fail_unclosed(open, '>');
+                    } else {
+                        fail(ErrorKind::SyntaxError,
+                             detail::describe(token) + " cannot appear inside a tuple", token.span);
+                    }
                     return {};
             }
             any_item = true;
@@ -616,6 +658,24 @@ private:
         slot = kind == Member::Kind::Event ? Slot::Scatter : Slot::Label;
         return true;
     }
+
+    // Nesting is bounded so that no input can exhaust the stack of this recursive parser.
+    struct DepthGuard {
+        DepthGuard(Parser& parser, const Token& token) : m_parser(parser) {
+            if (++m_parser.m_depth > kMaxNesting) {
+                m_parser.fail(ErrorKind::SyntaxError,
+                              "the expression nests deeper than " + std::to_string(kMaxNesting) +
+                                  " levels",
+                              token.span);
+            }
+        }
+        ~DepthGuard() { --m_parser.m_depth; }
+        DepthGuard(const DepthGuard&) = delete;
+        DepthGuard& operator=(const DepthGuard&) = delete;
+        Parser& m_parser;
+    };
+    static constexpr int kMaxNesting = 200;
+    int m_depth = 0;
 
     std::string_view m_source;
     std::vector<Token> m_tokens;
