@@ -17,6 +17,11 @@ struct ExplainArgs {
     std::size_t count = 5;
 };
 
+std::string counted(std::size_t n, const std::string& noun) {
+    const bool sibilant = noun.back() == 's';
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : sibilant ? "es" : "s");
+}
+
 int run_explain(const ExplainArgs& args, const GlobalOptions& options) {
     std::optional<Expression> expression = parse_argument("expression", args.expression);
     if (!expression) {
@@ -51,8 +56,8 @@ int run_explain(const ExplainArgs& args, const GlobalOptions& options) {
     }
     std::cout << "expression:  " << args.expression << "\n"
               << "explicit:    " << explicit_form << "\n"
-              << "automaton:   " << compiled->dfa().state_count() << " states over "
-              << compiled->classes().size() << " vertex classes ("
+              << "automaton:   " << counted(compiled->dfa().state_count(), "state") << " over "
+              << counted(compiled->classes().size(), "vertex class") << " ("
               << analyzer->language(0).state_count() << " inside well-formed paths)\n";
     if (paths.empty()) {
         std::cout << "matches:     no well-formed path (C, then R/T/V vertices, then one L/O/B)\n";

@@ -2,8 +2,28 @@
 // in, library calls, reports out.
 #include <iostream>
 #include <new>
+#include <string>
 
 #include "commands.h"
+
+namespace {
+
+// An argument as a shell would need it typed: single-quoted when it holds anything special.
+std::string shell_quoted(const std::string& arg) {
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789-_./=:,+") == std::string::npos;
+    if (plain) {
+        return arg;
+    }
+    std::string out = "'";
+    for (char c : arg) {
+        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    }
+    return out + "'";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace lpe::app;
@@ -36,7 +56,7 @@ int main(int argc, char** argv) {
         // Name the problem and echo the command line, as a usage error.
         std::cerr << "lpe-comp: error: " << e.what() << "\n  command:";
         for (int i = 0; i < argc; ++i) {
-            std::cerr << " " << argv[i];
+            std::cerr << " " << shell_quoted(argv[i]);
         }
         std::cerr << "\n  note: run 'lpe-comp --help' for usage\n";
         return kExitUsage;

@@ -36,7 +36,7 @@ public:
 private:
     Diagnostic with_span(Diagnostic d, const Node& node) const {
         d.span = node.span;
-        d.notes.push_back("the limit is set by --max-states; patterns such as .*X.{n} grow as 2^n");
+        d.notes.push_back("patterns such as .*X.{n} need 2^n states; raise the state limit only if this is intended");
         return d;
     }
 

@@ -124,7 +124,7 @@ Expected<std::vector<Token>> tokenize(std::string_view source) {
             // A label runs to the next quote; anything but a quote may be in it.
             const std::size_t close = source.find('\'', i + 1);
             if (close == std::string_view::npos) {
-                return error(ErrorKind::UnclosedBracket, "quote is never closed", {i, 1},
+                return error(ErrorKind::UnclosedBracket, "the quote ' is never closed", {i, 1},
                              {"expected a closing ' before the end of the expression"});
             }
             if (close == i + 1) {

@@ -127,6 +127,10 @@ private:
                 return {};
             }
             op = token;
+            if (is_quantifier(peek().kind)) {
+                unexpected(peek());
+                return {};
+            }
             if (!starts_unary(peek().kind)) {
                 fail(ErrorKind::SyntaxError, "'" + token.text + "' has nothing on its right",
                      token.span);
@@ -158,6 +162,10 @@ private:
         node.children.push_back(std::move(first));
         while (peek().kind == TokenKind::Amp) {
             const Token& token = take();
+            if (is_quantifier(peek().kind)) {
+                unexpected(peek());
+                return {};
+            }
             if (!starts_unary(peek().kind)) {
                 fail(ErrorKind::SyntaxError, "'&' has nothing on its right", token.span);
                 return {};

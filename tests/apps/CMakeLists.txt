@@ -1,1 +1,38 @@
+# Tests of the command-line programs: exit status and exact output for each case.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+set(GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 
+# lpe_cli_test(NAME STATUS ARGS...): runs lpe-comp ARGS, compares with golden/NAME.txt.
+function(lpe_cli_test name status)
+    add_test(NAME cli.${name}
+             COMMAND bash ${EXPECT} ${status} ${GOLDEN}/${name}.txt $<TARGET_FILE:lpe-comp> ${ARGN})
+    set_tests_properties(cli.${name} PROPERTIES LABELS "diagnostics")
+endfunction()
+
+lpe_cli_test(match_in_order 0 match "C<RD>L" "C R:D L" "C R:G L" "C R:D:o=floor L:o=key")
+lpe_cli_test(match_json 0 --json match "C.'1'.*" "C R:D:o=1 L" "C R:D L")
+lpe_cli_test(match_bad_expression 2 match "C(.'mcoat'.*" "C L")
+lpe_cli_test(match_bad_path 2 match "C<RD>L" "C R:D L" "C R L")
+lpe_cli_test(match_path_without_emitter 2 match "C.*" "C R:D")
+lpe_cli_test(check_lighting_gi_partition_diffuse 0 check --aov lighting --aov gi --universe "C<RD>.*")
+lpe_cli_test(check_gi_sources_partition_gi 0 check --aov gi_lights --aov gi_emissive
+             --aov gi_environment --universe "C<RD>(.+L|.*[OB])")
+lpe_cli_test(check_coat_partition 0 check "--aov=beauty_no_coat=(C.*)-(C.'mcoat'.*)"
+             "--aov=coat_all=C.'mcoat'.*")
+lpe_cli_test(check_vray_elements_gaps 1 check --aov self_illumination --aov background
+             --aov lighting --aov gi --aov specular --aov reflection --aov refraction --aov sss)
+lpe_cli_test(check_overlap 1 check --aov "direct=CRL" --aov "lighting=C<RD>L" --universe "CRL")
+lpe_cli_test(check_json 1 --json check --aov lighting --aov gi)
+lpe_cli_test(check_unknown_preset 2 check --aov lightning)
+lpe_cli_test(check_bad_layer_name 2 check --aov "diffuse direct=C<RD>L")
+lpe_cli_test(check_bad_aov_expression 2 check --aov "coat_only=C(.'mcoat'.*")
+lpe_cli_test(check_duplicate_name 2 check --aov "a=CL" --aov "a=CO")
+lpe_cli_test(explain_crl 0 explain "CRL")
+lpe_cli_test(explain_gi 0 explain "C<RD>(.+L|.*[OB])")
+lpe_cli_test(explain_labels 0 explain "C<R[GS]'m1'>.'m1'+L")
+lpe_cli_test(explain_never_matches 0 explain "C<VD>L")
+lpe_cli_test(explain_state_limit 2 --max-states 1000 explain "C.*R.{12}L")
+lpe_cli_test(presets 0 presets)
+lpe_cli_test(unknown_flag 2 match --frobnicate "CL" "C L")
+lpe_cli_test(no_subcommand 2)
+lpe_cli_test(bad_max_states 2 --max-states 3 explain "CL")
