@@ -1,11 +1,12 @@
 // lpe-comp check --aov NAME=EXPR...: whether the AOVs partition a universe (default the
 // beauty, C.*), with the shortest path behind every overlap and gap.
-#include <iostream>
-
 #include "commands.h"
+#include "report.h"
+
 #include "lpe/analysis.h"
 #include "lpe/path_notation.h"
-#include "report.h"
+
+#include <iostream>
 
 namespace lpe::app {
 
@@ -13,6 +14,7 @@ namespace {
 
 struct CheckArgs {
     std::vector<std::string> aovs;
+    std::string aov_file;
     std::string universe = "C.*";
     std::size_t gaps = 3;
 };
@@ -89,7 +91,18 @@ void print_text(const std::vector<NamedExpression>& aovs,
 }
 
 int run_check(const CheckArgs& args, const GlobalOptions& options) {
+    if (args.aovs.empty() && args.aov_file.empty()) {
+        std::cerr << "lpe-comp: error: check needs --aov NAME=EXPR or --aov-file FILE\n";
+        return kExitUsage;
+    }
     std::vector<NamedExpression> aovs;
+    if (!args.aov_file.empty()) {
+        std::optional<std::vector<NamedExpression>> from_file = read_aov_file(args.aov_file);
+        if (!from_file) {
+            return kExitUsage;
+        }
+        aovs = std::move(*from_file);
+    }
     for (const std::string& argument : args.aovs) {
         std::optional<NamedExpression> aov = parse_aov_argument(argument);
         if (!aov) {
@@ -128,8 +141,9 @@ void add_check_command(CLI::App& app, const GlobalOptions& options, int& exit_co
     auto args = std::make_shared<CheckArgs>();
     CLI::App* sub = app.add_subcommand(
         "check", "Check that AOVs are disjoint and cover a universe, with witness paths");
-    sub->add_option("--aov", args->aovs, "An AOV: NAME=EXPR, or a preset name (repeatable)")
-        ->required();
+    sub->add_option("--aov", args->aovs, "An AOV: NAME=EXPR, or a preset name (repeatable)");
+    sub->add_option("--aov-file", args->aov_file,
+                    "A file of AOVs: one 'NAME = EXPR' or preset name per line, # comments");
     sub->add_option("--universe", args->universe, "What the AOVs should partition")
         ->capture_default_str();
     sub->add_option("--gaps", args->gaps, "How many uncovered paths to list")

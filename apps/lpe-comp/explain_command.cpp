@@ -1,12 +1,13 @@
 // lpe-comp explain EXPR: the expression with every implicit rule spelled out, its automaton
 // size, and the shortest paths it matches.
-#include <iostream>
-
 #include "commands.h"
+#include "report.h"
+
 #include "lpe/analysis.h"
 #include "lpe/automaton.h"
 #include "lpe/path_notation.h"
-#include "report.h"
+
+#include <iostream>
 
 namespace lpe::app {
 

@@ -1,18 +1,20 @@
 // lpe-comp: evaluate light path expressions and check sets of AOVs. A thin front end: flags
 // in, library calls, reports out.
+#include "commands.h"
+
 #include <iostream>
 #include <new>
 #include <string>
-
-#include "commands.h"
 
 namespace {
 
 // An argument as a shell would need it typed: single-quoted when it holds anything special.
 std::string shell_quoted(const std::string& arg) {
-    const bool plain = !arg.empty() && arg.find_first_not_of(
-                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                           "0123456789-_./=:,+") == std::string::npos;
+    const bool plain = !arg.empty()
+                       && arg.find_first_not_of(
+                              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                              "0123456789-_./=:,+")
+                              == std::string::npos;
     if (plain) {
         return arg;
     }

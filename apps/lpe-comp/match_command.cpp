@@ -1,10 +1,11 @@
 // lpe-comp match EXPR PATH...: whether each path (debug notation) matches the expression.
-#include <iostream>
-
 #include "commands.h"
+#include "report.h"
+
 #include "lpe/automaton.h"
 #include "lpe/path_notation.h"
-#include "report.h"
+
+#include <iostream>
 
 namespace lpe::app {
 
@@ -63,7 +64,8 @@ void add_match_command(CLI::App& app, const GlobalOptions& options, int& exit_co
                     "Paths in the debug notation, e.g. 'C R:D:o=floor L:o=key'")
         ->required();
     sub->footer(
-        "Path notation: vertices separated by spaces, EVENT[:SCATTER]{:o=NAME|:m=NAME|:lobe=NAME}.\n"
+        "Path notation: vertices separated by spaces, "
+        "EVENT[:SCATTER]{:o=NAME|:m=NAME|:lobe=NAME}.\n"
         "Example: lpe-comp match 'C<RD>L' 'C R:D L' 'C R:G L'");
     sub->callback([args, &options, &exit_code] { exit_code = run_match(*args, options); });
 }

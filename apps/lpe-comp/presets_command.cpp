@@ -1,15 +1,17 @@
 // lpe-comp presets: the preset names, expressions and descriptions.
+#include "commands.h"
+#include "report.h"
+
+#include "lpe/presets.h"
+
 #include <iomanip>
 #include <iostream>
-
-#include "commands.h"
-#include "lpe/presets.h"
-#include "report.h"
 
 namespace lpe::app {
 
 void add_presets_command(CLI::App& app, const GlobalOptions& options, int& exit_code) {
-    CLI::App* sub = app.add_subcommand("presets", "List the preset AOVs (V-Ray's documented expressions)");
+    CLI::App* sub =
+        app.add_subcommand("presets", "List the preset AOVs (V-Ray's documented expressions)");
     sub->callback([&options, &exit_code] {
         if (options.json) {
             std::cout << "[";

@@ -1,12 +1,16 @@
 // Diagnostics to stderr, AOV argument resolution and small JSON helpers for lpe-comp.
 #include "report.h"
 
-#include <cstdio>
-#include <iostream>
-
 #include "lpe/automaton.h"
 #include "lpe/parser.h"
 #include "lpe/presets.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 
 namespace lpe::app {
 
@@ -51,11 +55,12 @@ std::optional<NamedExpression> parse_aov_argument(std::string_view argument) {
         // A bare name is a preset.
         const Preset* preset = find_preset(argument);
         if (!preset) {
-            Diagnostic d{Severity::Error, ErrorKind::UnknownName,
+            Diagnostic d{Severity::Error,
+                         ErrorKind::UnknownName,
                          "'" + std::string(argument) + "' is not a preset, and NAME=EXPR needs '='",
                          {0, argument.size()},
-                         {"did you mean '" + closest_preset_names(argument).front() +
-                          "'? 'lpe-comp presets' lists them all"}};
+                         {"did you mean '" + closest_preset_names(argument).front()
+                          + "'? 'lpe-comp presets' lists them all"}};
             print_diagnostics("--aov", argument, {d});
             return std::nullopt;
         }
@@ -68,7 +73,8 @@ std::optional<NamedExpression> parse_aov_argument(std::string_view argument) {
     }
     const std::string_view name = argument.substr(0, eq);
     if (!is_layer_name(name)) {
-        Diagnostic d{Severity::Error, ErrorKind::UnknownName,
+        Diagnostic d{Severity::Error,
+                     ErrorKind::UnknownName,
                      "'" + std::string(name) + "' is not a valid layer name",
                      {0, std::max<std::size_t>(1, name.size())},
                      {"layer names are letters, digits and '_', not starting with a digit"}};
@@ -83,16 +89,122 @@ std::optional<NamedExpression> parse_aov_argument(std::string_view argument) {
     return NamedExpression{std::string(name), std::move(*expression)};
 }
 
-std::size_t state_limit(std::size_t option) { return option == 0 ? kDefaultMaxStates : option; }
+std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        std::cerr << "lpe-comp: error: " << path << ": cannot read: " << std::strerror(errno)
+                  << "\n";
+        return std::nullopt;
+    }
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+
+    // Errors carry offsets into the whole file, so messages show FILE:LINE:COL and the line.
+    auto report = [&](ErrorKind kind, std::string message, SourceSpan span,
+                      std::vector<std::string> notes = {}) {
+        print_diagnostics(
+            path, text,
+            {Diagnostic{Severity::Error, kind, std::move(message), span, std::move(notes)}});
+    };
+    std::vector<NamedExpression> aovs;
+    std::size_t line_start = 0;
+    while (line_start < text.size()) {
+        std::size_t line_end = text.find('\n', line_start);
+        if (line_end == std::string::npos) {
+            line_end = text.size();
+        }
+        std::string_view line(text.data() + line_start, line_end - line_start);
+        // A '#' outside a quoted label starts a comment.
+        bool in_label = false;
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            if (line[i] == '\'') {
+                in_label = !in_label;
+            } else if (line[i] == '#' && !in_label) {
+                line = line.substr(0, i);
+                break;
+            }
+        }
+        const std::size_t first = line.find_first_not_of(" \t\r");
+        const std::size_t start = line_start;
+        line_start = line_end + 1;
+        if (first == std::string_view::npos) {
+            continue;
+        }
+        const std::size_t last = line.find_last_not_of(" \t\r");
+        const std::size_t eq = line.find('=');
+        std::string name;
+        std::string_view source;
+        std::size_t source_offset = 0;
+        if (eq == std::string_view::npos) {
+            name = std::string(line.substr(first, last + 1 - first));
+            const Preset* preset = find_preset(name);
+            if (!preset) {
+                report(ErrorKind::UnknownName,
+                       "'" + name + "' is not a preset, and NAME = EXPR needs '='",
+                       {start + first, name.size()},
+                       {"did you mean '" + closest_preset_names(name).front() + "'?"});
+                return std::nullopt;
+            }
+            Expected<Expression> parsed = parse_expression(preset->expression);
+            aovs.push_back({name, std::move(parsed).value()});
+            continue;
+        }
+        const std::size_t name_end = line.find_last_not_of(" \t", eq == 0 ? 0 : eq - 1);
+        name = eq == 0 || name_end == std::string_view::npos || name_end < first
+                   ? ""
+                   : std::string(line.substr(first, name_end + 1 - first));
+        if (!is_layer_name(name)) {
+            report(ErrorKind::UnknownName, "'" + name + "' is not a valid layer name",
+                   {start + first, std::max<std::size_t>(1, name.size())},
+                   {"layer names are letters, digits and '_', not starting with a digit"});
+            return std::nullopt;
+        }
+        source_offset = eq + 1;
+        source = line.substr(source_offset, last + 1 - source_offset);
+        Expected<Expression> parsed = parse_expression(source);
+        std::vector<Diagnostic> diagnostics = parsed ? parsed.warnings() : parsed.errors();
+        for (Diagnostic& d : diagnostics) {
+            d.span.offset += start + source_offset;
+        }
+        print_diagnostics(path, text, diagnostics);
+        if (!parsed) {
+            return std::nullopt;
+        }
+        for (const NamedExpression& earlier : aovs) {
+            if (earlier.name == name) {
+                report(ErrorKind::UnknownName, "the name '" + name + "' is used twice",
+                       {start + first, name.size()});
+                return std::nullopt;
+            }
+        }
+        Expression expression = std::move(parsed).value();
+        expression.source = std::string(source.substr(source.find_first_not_of(" \t")));
+        aovs.push_back({name, std::move(expression)});
+    }
+    return aovs;
+}
+
+std::size_t state_limit(std::size_t option) {
+    return option == 0 ? kDefaultMaxStates : option;
+}
 
 std::string json_string(std::string_view text) {
     std::string out = "\"";
     for (char c : text) {
         switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
             default:
                 if (static_cast<unsigned char>(c) < 0x20) {
                     char buffer[8];

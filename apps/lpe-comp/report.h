@@ -1,14 +1,14 @@
 // Printing diagnostics and resolving AOV arguments, shared by the lpe-comp subcommands.
 #pragma once
 
+#include "lpe/analysis.h"
+#include "lpe/diagnostic.h"
+#include "lpe/expression.h"
+
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "lpe/analysis.h"
-#include "lpe/diagnostic.h"
-#include "lpe/expression.h"
 
 namespace lpe::app {
 
@@ -23,6 +23,10 @@ std::optional<Expression> parse_argument(std::string_view where, std::string_vie
 
 /// Resolves "--aov NAME=EXPR" or "--aov PRESET" into a named expression; prints errors.
 std::optional<NamedExpression> parse_aov_argument(std::string_view argument);
+
+/// Reads an AOV list: one "NAME = EXPR" or preset name per line, '#' starts a comment.
+/// Prints errors as FILE:LINE:COL; nullopt on any error.
+std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& path);
 
 /// max_states from the options, or the library default when 0.
 std::size_t state_limit(std::size_t option);

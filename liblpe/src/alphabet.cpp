@@ -7,56 +7,84 @@ namespace lpe {
 
 char event_letter(EventType event) {
     switch (event) {
-        case EventType::Camera: return 'C';
-        case EventType::Reflection: return 'R';
-        case EventType::Transmission: return 'T';
-        case EventType::Volume: return 'V';
-        case EventType::Light: return 'L';
-        case EventType::Object: return 'O';
-        case EventType::Background: return 'B';
+        case EventType::Camera:
+            return 'C';
+        case EventType::Reflection:
+            return 'R';
+        case EventType::Transmission:
+            return 'T';
+        case EventType::Volume:
+            return 'V';
+        case EventType::Light:
+            return 'L';
+        case EventType::Object:
+            return 'O';
+        case EventType::Background:
+            return 'B';
     }
     return '?';
 }
 
 std::optional<EventType> event_from_letter(char c) {
     switch (c) {
-        case 'C': return EventType::Camera;
-        case 'R': return EventType::Reflection;
-        case 'T': return EventType::Transmission;
-        case 'V': return EventType::Volume;
-        case 'L': return EventType::Light;
-        case 'O': return EventType::Object;
-        case 'B': return EventType::Background;
-        default: return std::nullopt;
+        case 'C':
+            return EventType::Camera;
+        case 'R':
+            return EventType::Reflection;
+        case 'T':
+            return EventType::Transmission;
+        case 'V':
+            return EventType::Volume;
+        case 'L':
+            return EventType::Light;
+        case 'O':
+            return EventType::Object;
+        case 'B':
+            return EventType::Background;
+        default:
+            return std::nullopt;
     }
 }
 
 char scatter_letter(Scatter scatter) {
     switch (scatter) {
-        case Scatter::None: return '\0';
-        case Scatter::Diffuse: return 'D';
-        case Scatter::Glossy: return 'G';
-        case Scatter::Singular: return 'S';
-        case Scatter::Straight: return 's';
+        case Scatter::None:
+            return '\0';
+        case Scatter::Diffuse:
+            return 'D';
+        case Scatter::Glossy:
+            return 'G';
+        case Scatter::Singular:
+            return 'S';
+        case Scatter::Straight:
+            return 's';
     }
     return '?';
 }
 
 std::optional<Scatter> scatter_from_letter(char c) {
     switch (c) {
-        case 'D': return Scatter::Diffuse;
-        case 'G': return Scatter::Glossy;
-        case 'S': return Scatter::Singular;
-        case 's': return Scatter::Straight;
-        default: return std::nullopt;
+        case 'D':
+            return Scatter::Diffuse;
+        case 'G':
+            return Scatter::Glossy;
+        case 'S':
+            return Scatter::Singular;
+        case 's':
+            return Scatter::Straight;
+        default:
+            return std::nullopt;
     }
 }
 
 std::string_view lobe_name(Lobe lobe) {
     switch (lobe) {
-        case Lobe::None: return "";
-        case Lobe::Coat: return "coat";
-        case Lobe::Sheen: return "sheen";
+        case Lobe::None:
+            return "";
+        case Lobe::Coat:
+            return "coat";
+        case Lobe::Sheen:
+            return "sheen";
     }
     return "";
 }
@@ -80,8 +108,8 @@ bool Vertex::has_label(std::string_view label) const {
         return false;
     }
     const std::string_view rest = label.substr(1);
-    return (!material_label.empty() && rest == material_label) ||
-           (lobe != Lobe::None && rest == lobe_name(lobe));
+    return (!material_label.empty() && rest == material_label)
+           || (lobe != Lobe::None && rest == lobe_name(lobe));
 }
 
 int Vertex::label_count() const {
@@ -89,14 +117,14 @@ int Vertex::label_count() const {
 }
 
 bool operator==(const Vertex& a, const Vertex& b) {
-    return a.event == b.event && a.scatter == b.scatter && a.object_label == b.object_label &&
-           a.material_label == b.material_label && a.lobe == b.lobe &&
-           a.delta_light == b.delta_light;
+    return a.event == b.event && a.scatter == b.scatter && a.object_label == b.object_label
+           && a.material_label == b.material_label && a.lobe == b.lobe
+           && a.delta_light == b.delta_light;
 }
 
 bool operator<(const Vertex& a, const Vertex& b) {
-    return std::tie(a.event, a.scatter, a.object_label, a.material_label, a.lobe, a.delta_light) <
-           std::tie(b.event, b.scatter, b.object_label, b.material_label, b.lobe, b.delta_light);
+    return std::tie(a.event, a.scatter, a.object_label, a.material_label, a.lobe, a.delta_light)
+           < std::tie(b.event, b.scatter, b.object_label, b.material_label, b.lobe, b.delta_light);
 }
 
 std::string VertexKindTable::key_of(const Vertex& v) {
@@ -133,8 +161,8 @@ std::optional<VertexKindTable::KindId> VertexKindTable::find(const Vertex& v) co
 }
 
 bool is_well_formed(const Path& path) {
-    if (path.size() < 2 || path.front().event != EventType::Camera ||
-        !is_emitter_event(path.back().event)) {
+    if (path.size() < 2 || path.front().event != EventType::Camera
+        || !is_emitter_event(path.back().event)) {
         return false;
     }
     for (std::size_t i = 1; i + 1 < path.size(); ++i) {

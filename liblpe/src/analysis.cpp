@@ -2,12 +2,12 @@
 // witnesses, overlaps, gaps and equivalence.
 #include "lpe/analysis.h"
 
+#include "lpe/parser.h"
+
 #include <algorithm>
 #include <deque>
 #include <set>
 #include <tuple>
-
-#include "lpe/parser.h"
 
 namespace lpe {
 
@@ -35,8 +35,8 @@ std::vector<VertexPredicate> analysis_predicates(const std::vector<const Node*>&
 }
 
 bool simpler(const Vertex& a, const Vertex& b) {
-    return std::make_tuple(a.label_count(), a.event, a.scatter) <
-           std::make_tuple(b.label_count(), b.event, b.scatter);
+    return std::make_tuple(a.label_count(), a.event, a.scatter)
+           < std::make_tuple(b.label_count(), b.event, b.scatter);
 }
 
 }  // namespace
@@ -51,8 +51,7 @@ Expected<Analyzer> Analyzer::create(const std::vector<const Node*>& trees, std::
             labels.insert(std::move(label));
         }
     }
-    return make(trees,
-                enumerate_vertices({labels.begin(), labels.end()}, VertexUniverse::Renderer),
+    return make(trees, enumerate_vertices({labels.begin(), labels.end()}, VertexUniverse::Renderer),
                 max_states);
 }
 
@@ -149,7 +148,8 @@ std::vector<Path> Analyzer::shortest_paths(const Dfa& dfa, std::size_t count) co
 }
 
 Expected<std::optional<Path>> Analyzer::overlap(std::size_t i, std::size_t j) const {
-    Expected<Dfa> both = product(m_languages[i], m_languages[j], BooleanOp::Intersection, m_max_states);
+    Expected<Dfa> both =
+        product(m_languages[i], m_languages[j], BooleanOp::Intersection, m_max_states);
     if (!both) {
         return both.errors();
     }
@@ -157,7 +157,8 @@ Expected<std::optional<Path>> Analyzer::overlap(std::size_t i, std::size_t j) co
 }
 
 Expected<std::optional<Path>> Analyzer::not_included(std::size_t i, std::size_t j) const {
-    Expected<Dfa> only = product(m_languages[i], m_languages[j], BooleanOp::Difference, m_max_states);
+    Expected<Dfa> only =
+        product(m_languages[i], m_languages[j], BooleanOp::Difference, m_max_states);
     if (!only) {
         return only.errors();
     }
@@ -211,7 +212,8 @@ Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& ao
     // Gaps: the universe minus the union of every AOV.
     Dfa uncovered = analyzer->language(u);
     for (std::size_t i = 0; i < aovs.size(); ++i) {
-        Expected<Dfa> rest = product(uncovered, analyzer->language(i), BooleanOp::Difference, max_states);
+        Expected<Dfa> rest =
+            product(uncovered, analyzer->language(i), BooleanOp::Difference, max_states);
         if (!rest) {
             return rest.errors();
         }

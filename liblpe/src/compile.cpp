@@ -1,11 +1,12 @@
 // Compiling expression trees to minimised DFAs over letter classes. Regular operators become
 // Thompson fragments; boolean operators are exact on DFAs (product or complement) whose result
 // is embedded back as a fragment, so booleans nest anywhere.
-#include <optional>
-
 #include "letter_set.h"
-#include "lpe/automaton.h"
 #include "nfa.h"
+
+#include "lpe/automaton.h"
+
+#include <optional>
 
 namespace lpe {
 
@@ -36,7 +37,9 @@ public:
 private:
     Diagnostic with_span(Diagnostic d, const Node& node) const {
         d.span = node.span;
-        d.notes.push_back("patterns such as .*X.{n} need 2^n states; raise the state limit only if this is intended");
+        d.notes.push_back(
+            "patterns such as .*X.{n} need 2^n states; raise the state limit only if this is "
+            "intended");
         return d;
     }
 
@@ -60,10 +63,12 @@ private:
     std::optional<Nfa::Fragment> build(Nfa& nfa, const Node& node) {
         // Thompson automata of repeated repeats grow multiplicatively; stop them early.
         if (nfa.state_count() > 16 * m_max_states) {
-            return fail(with_span({Severity::Error, ErrorKind::TooManyStates,
-                                   "the expression needs more than " +
-                                       std::to_string(16 * m_max_states) + " automaton states",
-                                   {}, {}},
+            return fail(with_span({Severity::Error,
+                                   ErrorKind::TooManyStates,
+                                   "the expression needs more than "
+                                       + std::to_string(16 * m_max_states) + " automaton states",
+                                   {},
+                                   {}},
                                   node));
         }
         switch (node.kind) {
@@ -102,7 +107,8 @@ private:
                 }
                 return Nfa::Fragment{start, accept};
             }
-            case NodeKind::Repeat: return build_repeat(nfa, node);
+            case NodeKind::Repeat:
+                return build_repeat(nfa, node);
             case NodeKind::Intersection:
             case NodeKind::Difference:
             case NodeKind::Complement: {

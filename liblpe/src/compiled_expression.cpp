@@ -1,13 +1,19 @@
 // Compiling an expression once, and binding its DFA to the vertex kinds of a log.
 #include "lpe/automaton.h"
-#include <algorithm>
-
 #include "lpe/parser.h"
+
+#include <algorithm>
 
 namespace lpe {
 
-KindDfa::KindDfa(std::size_t kind_count, State start, std::vector<State> next, std::vector<bool> accept)
-    : m_kinds(kind_count), m_start(start), m_next(std::move(next)), m_accept(accept.begin(), accept.end()) {
+KindDfa::KindDfa(std::size_t kind_count,
+                 State start,
+                 std::vector<State> next,
+                 std::vector<bool> accept)
+    : m_kinds(kind_count),
+      m_start(start),
+      m_next(std::move(next)),
+      m_accept(accept.begin(), accept.end()) {
     LPE_CHECK_EQ(m_next.size(), m_accept.size() * m_kinds);
 }
 
@@ -47,8 +53,9 @@ Expected<CompiledExpression> CompiledExpression::compile(Expression expression,
             predicates.push_back(*p);
         }
     }
-    LetterClasses classes(enumerate_vertices(mentioned_labels(expression.root), VertexUniverse::Any),
-                          std::move(predicates));
+    LetterClasses classes(
+        enumerate_vertices(mentioned_labels(expression.root), VertexUniverse::Any),
+        std::move(predicates));
     Expected<Dfa> dfa = compile_tree(expression.root, classes, max_states);
     if (!dfa) {
         return dfa.errors();

@@ -1,13 +1,16 @@
 // Deterministic automata: minimisation with canonical numbering, complement, emptiness, products.
+#include "lpe/automaton.h"
+
 #include <deque>
 #include <map>
-
-#include "lpe/automaton.h"
 
 namespace lpe {
 
 Dfa::Dfa(std::size_t letter_count, State start, std::vector<State> next, std::vector<bool> accept)
-    : m_letters(letter_count), m_start(start), m_next(std::move(next)), m_accept(std::move(accept)) {
+    : m_letters(letter_count),
+      m_start(start),
+      m_next(std::move(next)),
+      m_accept(std::move(accept)) {
     LPE_CHECK_EQ(m_next.size(), m_accept.size() * m_letters);
 }
 
@@ -108,8 +111,8 @@ bool Dfa::empty() const {
 }
 
 bool operator==(const Dfa& a, const Dfa& b) {
-    return a.m_letters == b.m_letters && a.m_start == b.m_start && a.m_next == b.m_next &&
-           a.m_accept == b.m_accept;
+    return a.m_letters == b.m_letters && a.m_start == b.m_start && a.m_next == b.m_next
+           && a.m_accept == b.m_accept;
 }
 
 Expected<Dfa> product(const Dfa& a, const Dfa& b, BooleanOp op, std::size_t max_states) {
@@ -129,10 +132,12 @@ Expected<Dfa> product(const Dfa& a, const Dfa& b, BooleanOp op, std::size_t max_
     id_of(a.start(), b.start());
     for (std::size_t i = 0; i < pairs.size(); ++i) {
         if (pairs.size() > max_states) {
-            return Diagnostic{Severity::Error, ErrorKind::TooManyStates,
-                              "combining the operands needs more than " +
-                                  std::to_string(max_states) + " automaton states",
-                              {}, {}};
+            return Diagnostic{Severity::Error,
+                              ErrorKind::TooManyStates,
+                              "combining the operands needs more than " + std::to_string(max_states)
+                                  + " automaton states",
+                              {},
+                              {}};
         }
         const auto [x, y] = pairs[i];
         for (std::size_t c = 0; c < letters; ++c) {
@@ -144,10 +149,18 @@ Expected<Dfa> product(const Dfa& a, const Dfa& b, BooleanOp op, std::size_t max_
         const bool in_a = a.accepting(pairs[i].first);
         const bool in_b = b.accepting(pairs[i].second);
         switch (op) {
-            case BooleanOp::Union: accept[i] = in_a || in_b; break;
-            case BooleanOp::Intersection: accept[i] = in_a && in_b; break;
-            case BooleanOp::Difference: accept[i] = in_a && !in_b; break;
-            case BooleanOp::SymmetricDifference: accept[i] = in_a != in_b; break;
+            case BooleanOp::Union:
+                accept[i] = in_a || in_b;
+                break;
+            case BooleanOp::Intersection:
+                accept[i] = in_a && in_b;
+                break;
+            case BooleanOp::Difference:
+                accept[i] = in_a && !in_b;
+                break;
+            case BooleanOp::SymmetricDifference:
+                accept[i] = in_a != in_b;
+                break;
         }
     }
     return Dfa(letters, 0, std::move(table), std::move(accept));

@@ -9,21 +9,36 @@ namespace lpe {
 
 std::string_view error_kind_name(ErrorKind kind) {
     switch (kind) {
-        case ErrorKind::SyntaxError: return "syntax error";
-        case ErrorKind::UnknownSymbol: return "unknown symbol";
-        case ErrorKind::UnclosedBracket: return "unclosed bracket";
-        case ErrorKind::UnmatchedBracket: return "unmatched bracket";
-        case ErrorKind::EmptyGroup: return "empty group";
-        case ErrorKind::EmptyExpression: return "empty expression";
-        case ErrorKind::BadQuantifier: return "bad quantifier";
-        case ErrorKind::BadRepeatCount: return "bad repeat count";
-        case ErrorKind::BadTuple: return "bad tuple";
-        case ErrorKind::BadSet: return "bad set";
-        case ErrorKind::AmbiguousOperators: return "ambiguous operators";
-        case ErrorKind::TooManyStates: return "automaton too large";
-        case ErrorKind::BadPath: return "bad path";
-        case ErrorKind::UnknownName: return "unknown name";
-        case ErrorKind::NeverMatches: return "never matches";
+        case ErrorKind::SyntaxError:
+            return "syntax error";
+        case ErrorKind::UnknownSymbol:
+            return "unknown symbol";
+        case ErrorKind::UnclosedBracket:
+            return "unclosed bracket";
+        case ErrorKind::UnmatchedBracket:
+            return "unmatched bracket";
+        case ErrorKind::EmptyGroup:
+            return "empty group";
+        case ErrorKind::EmptyExpression:
+            return "empty expression";
+        case ErrorKind::BadQuantifier:
+            return "bad quantifier";
+        case ErrorKind::BadRepeatCount:
+            return "bad repeat count";
+        case ErrorKind::BadTuple:
+            return "bad tuple";
+        case ErrorKind::BadSet:
+            return "bad set";
+        case ErrorKind::AmbiguousOperators:
+            return "ambiguous operators";
+        case ErrorKind::TooManyStates:
+            return "automaton too large";
+        case ErrorKind::BadPath:
+            return "bad path";
+        case ErrorKind::UnknownName:
+            return "unknown name";
+        case ErrorKind::NeverMatches:
+            return "never matches";
     }
     return "error";
 }
@@ -48,9 +63,9 @@ std::size_t character_index(const std::vector<std::size_t>& starts,
     if (byte >= line_size) {
         return starts.size();
     }
-    return static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), byte) -
-                                    starts.begin()) -
-           1;
+    return static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), byte)
+                                    - starts.begin())
+           - 1;
 }
 
 }  // namespace
@@ -60,8 +75,10 @@ std::string format_diagnostic(std::string_view where,
                               const Diagnostic& diagnostic) {
     // Find the line holding the offset, then the 1-based line and column.
     const std::size_t offset = std::min(diagnostic.span.offset, source.size());
-    const std::size_t newline_before = offset == 0 ? std::string_view::npos : source.rfind('\n', offset - 1);
-    const std::size_t line_start = newline_before == std::string_view::npos ? 0 : newline_before + 1;
+    const std::size_t newline_before =
+        offset == 0 ? std::string_view::npos : source.rfind('\n', offset - 1);
+    const std::size_t line_start =
+        newline_before == std::string_view::npos ? 0 : newline_before + 1;
     std::size_t line_end = source.find('\n', offset);
     if (line_end == std::string_view::npos) {
         line_end = source.size();
@@ -70,9 +87,12 @@ std::string format_diagnostic(std::string_view where,
     const std::string_view line = source.substr(line_start, line_end - line_start);
     const std::vector<std::size_t> starts = character_starts(line);
     const std::size_t caret = character_index(starts, offset - line_start, line.size());
-    const std::size_t span_end = std::min(line.size(), offset - line_start + diagnostic.span.length);
+    const std::size_t span_end =
+        std::min(line.size(), offset - line_start + diagnostic.span.length);
     const std::size_t span_chars =
-        diagnostic.span.length == 0 ? 1 : std::max<std::size_t>(1, character_index(starts, span_end, line.size()) - caret);
+        diagnostic.span.length == 0
+            ? 1
+            : std::max<std::size_t>(1, character_index(starts, span_end, line.size()) - caret);
 
     std::ostringstream out;
     out << (diagnostic.severity == Severity::Error ? "error: " : "warning: ");
@@ -91,7 +111,9 @@ std::string format_diagnostic(std::string_view where,
             last = std::min(starts.size(), first + kWidth);
             first = last > kWidth ? last - kWidth : 0;
         }
-        auto byte_of = [&](std::size_t ch) { return ch < starts.size() ? starts[ch] : line.size(); };
+        auto byte_of = [&](std::size_t ch) {
+            return ch < starts.size() ? starts[ch] : line.size();
+        };
         std::string shown(line.substr(byte_of(first), byte_of(last) - byte_of(first)));
         std::size_t shown_caret = caret - first;
         if (first > 0) {

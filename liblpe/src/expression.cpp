@@ -55,7 +55,9 @@ bool VertexPredicate::matches(const Vertex& v) const {
 
 namespace {
 
-std::string quoted(const std::string& label) { return "'" + label + "'"; }
+std::string quoted(const std::string& label) {
+    return "'" + label + "'";
+}
 
 std::string event_mask_string(std::uint8_t mask) {
     if (mask == kAllEvents) {
@@ -114,8 +116,8 @@ std::string vertex_test_string(const VertexTest& test) {
     const std::string events = event_mask_string(test.events);
     constexpr std::uint8_t kScattering =
         event_bit(EventType::Reflection) | event_bit(EventType::Transmission);
-    if (test.labels.empty() && test.scatters == kAllScatters &&
-        (test.events == kAllEvents || (test.events & kScattering) == 0)) {
+    if (test.labels.empty() && test.scatters == kAllScatters
+        && (test.events == kAllEvents || (test.events & kScattering) == 0)) {
         return events;
     }
     std::string out = "<" + events + scatter_mask_string(test.scatters);
@@ -125,7 +127,9 @@ std::string vertex_test_string(const VertexTest& test) {
     return out + ">";
 }
 
-bool is_atom(const Node& node) { return node.kind == NodeKind::Vertex; }
+bool is_atom(const Node& node) {
+    return node.kind == NodeKind::Vertex;
+}
 
 std::string joined(const Node& node, const char* op) {
     std::string out;
@@ -134,8 +138,8 @@ std::string joined(const Node& node, const char* op) {
             out += op;
         }
         const Node& child = node.children[i];
-        const bool bracket = child.kind != NodeKind::Vertex && child.kind != NodeKind::Repeat &&
-                             child.kind != NodeKind::Complement;
+        const bool bracket = child.kind != NodeKind::Vertex && child.kind != NodeKind::Repeat
+                             && child.kind != NodeKind::Complement;
         out += bracket ? "(" + to_explicit_string(child) + ")" : to_explicit_string(child);
     }
     return out;
@@ -158,22 +162,26 @@ std::string to_explicit_string(const VertexPredicate& predicate) {
 
 std::string to_explicit_string(const Node& node) {
     switch (node.kind) {
-        case NodeKind::Vertex: return to_explicit_string(node.predicate);
+        case NodeKind::Vertex:
+            return to_explicit_string(node.predicate);
         case NodeKind::Sequence: {
             std::string out;
             for (std::size_t i = 0; i < node.children.size(); ++i) {
                 const Node& child = node.children[i];
-                const bool bracket = child.kind == NodeKind::Union ||
-                                     child.kind == NodeKind::Intersection ||
-                                     child.kind == NodeKind::Difference;
+                const bool bracket = child.kind == NodeKind::Union
+                                     || child.kind == NodeKind::Intersection
+                                     || child.kind == NodeKind::Difference;
                 out += (i > 0 ? " " : "");
                 out += bracket ? "(" + to_explicit_string(child) + ")" : to_explicit_string(child);
             }
             return out;
         }
-        case NodeKind::Union: return joined(node, " | ");
-        case NodeKind::Intersection: return joined(node, " & ");
-        case NodeKind::Difference: return joined(node, " - ");
+        case NodeKind::Union:
+            return joined(node, " | ");
+        case NodeKind::Intersection:
+            return joined(node, " & ");
+        case NodeKind::Difference:
+            return joined(node, " - ");
         case NodeKind::Complement: {
             const Node& child = node.children[0];
             return is_atom(child) ? "^" + to_explicit_string(child)
@@ -181,8 +189,8 @@ std::string to_explicit_string(const Node& node) {
         }
         case NodeKind::Repeat: {
             const Node& child = node.children[0];
-            std::string out = is_atom(child) ? to_explicit_string(child)
-                                             : "(" + to_explicit_string(child) + ")";
+            std::string out =
+                is_atom(child) ? to_explicit_string(child) : "(" + to_explicit_string(child) + ")";
             if (node.min == 0 && node.max == 1) {
                 return out + "?";
             }

@@ -1,9 +1,9 @@
 // Finite alphabets of representative vertices, and their classes under a set of predicates.
+#include "lpe/automaton.h"
+
 #include <algorithm>
 #include <set>
 #include <tuple>
-
-#include "lpe/automaton.h"
 
 namespace lpe {
 
@@ -93,7 +93,8 @@ std::vector<Vertex> enumerate_vertices(const std::vector<std::string>& labels,
             }
         }
         // What the renderer labels: surfaces get all three, lights their own label only.
-        const bool unlabelled = renderer && (event == EventType::Camera || event == EventType::Background);
+        const bool unlabelled =
+            renderer && (event == EventType::Camera || event == EventType::Background);
         const bool object_only = renderer && event == EventType::Light;
         for (Scatter scatter : scatters) {
             for (const std::string& object : unlabelled ? std::vector<std::string>{""} : objects) {
@@ -101,8 +102,8 @@ std::vector<Vertex> enumerate_vertices(const std::vector<std::string>& labels,
                      unlabelled || object_only ? std::vector<std::string>{""} : materials) {
                     for (Lobe lobe : lobes) {
                         // Coat and sheen are specular layers on reflection vertices.
-                        if (renderer && lobe != Lobe::None &&
-                            (event != EventType::Reflection || scatter == Scatter::Diffuse)) {
+                        if (renderer && lobe != Lobe::None
+                            && (event != EventType::Reflection || scatter == Scatter::Diffuse)) {
                             continue;
                         }
                         out.push_back(Vertex{event, scatter, object, material, lobe, false});
@@ -112,8 +113,8 @@ std::vector<Vertex> enumerate_vertices(const std::vector<std::string>& labels,
         }
     }
     std::stable_sort(out.begin(), out.end(), [](const Vertex& a, const Vertex& b) {
-        return std::make_tuple(a.label_count(), a.event, a.scatter) <
-               std::make_tuple(b.label_count(), b.event, b.scatter);
+        return std::make_tuple(a.label_count(), a.event, a.scatter)
+               < std::make_tuple(b.label_count(), b.event, b.scatter);
     });
     return out;
 }

@@ -11,9 +11,7 @@ public:
     explicit LetterSet(std::size_t size = 0) : m_size(size), m_words((size + 63) / 64, 0) {}
 
     void insert(std::size_t letter) { m_words[letter / 64] |= std::uint64_t(1) << (letter % 64); }
-    bool contains(std::size_t letter) const {
-        return (m_words[letter / 64] >> (letter % 64)) & 1u;
-    }
+    bool contains(std::size_t letter) const { return (m_words[letter / 64] >> (letter % 64)) & 1u; }
     bool empty() const {
         for (std::uint64_t w : m_words) {
             if (w != 0) {

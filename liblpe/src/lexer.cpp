@@ -1,32 +1,42 @@
 // The tokenizer of the expression language: letters, brackets, labels, counts and operators.
 #include "lexer.h"
 
-#include <cctype>
-
 #include "lpe/alphabet.h"
 #include "lpe/parser.h"
+
+#include <cctype>
 
 namespace lpe::detail {
 
 namespace {
 
-Diagnostic error(ErrorKind kind, std::string message, SourceSpan span, std::vector<std::string> notes = {}) {
+Diagnostic error(ErrorKind kind,
+                 std::string message,
+                 SourceSpan span,
+                 std::vector<std::string> notes = {}) {
     return Diagnostic{Severity::Error, kind, std::move(message), span, std::move(notes)};
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 
 // Notes for letters people bring from other renderers' syntaxes.
 std::vector<std::string> notes_for_unknown(char c) {
     switch (c) {
         case 'E':
-            return {"the camera is 'C': expressions read from the camera to the emitter, as in C.*L"};
-        case 'A': return {"albedo ('A' in Arnold) is not a light path event here"};
-        case 'U': return {"'U' is not an event; write a label in quotes, as in 'myLabel'"};
-        case '"': return {"labels are quoted with single quotes: 'name'"};
+            return {
+                "the camera is 'C': expressions read from the camera to the emitter, as in C.*L"};
+        case 'A':
+            return {"albedo ('A' in Arnold) is not a light path event here"};
+        case 'U':
+            return {"'U' is not an event; write a label in quotes, as in 'myLabel'"};
+        case '"':
+            return {"labels are quoted with single quotes: 'name'"};
         default:
-            return {"events are C R T V L O B, scattering types D G S s; labels go in single "
-                    "quotes"};
+            return {
+                "events are C R T V L O B, scattering types D G S s; labels go in single "
+                "quotes"};
     }
 }
 
@@ -57,8 +67,8 @@ Expected<Token> read_repeat(std::string_view source, std::size_t open) {
         }
         if (number > kMaxRepeatCount) {
             return error(ErrorKind::BadRepeatCount,
-                         "count " + std::string(source.substr(start, i - start)) +
-                             " is above the limit of " + std::to_string(kMaxRepeatCount),
+                         "count " + std::string(source.substr(start, i - start))
+                             + " is above the limit of " + std::to_string(kMaxRepeatCount),
                          {start, i - start});
         }
         value = int(number);
@@ -95,8 +105,8 @@ Expected<Token> read_repeat(std::string_view source, std::size_t open) {
     token.text = std::string(source.substr(open, i + 1 - open));
     if (token.max >= 0 && token.max < token.min) {
         return error(ErrorKind::BadRepeatCount,
-                     token.text + " asks for at least " + std::to_string(token.min) +
-                         " and at most " + std::to_string(token.max) + " repetitions",
+                     token.text + " asks for at least " + std::to_string(token.min)
+                         + " and at most " + std::to_string(token.max) + " repetitions",
                      token.span);
     }
     return token;
@@ -154,31 +164,57 @@ Expected<std::vector<Token>> tokenize(std::string_view source) {
             token = std::move(repeat).value();
         } else {
             switch (c) {
-                case '.': token.kind = TokenKind::Dot; break;
-                case '<': token.kind = TokenKind::LAngle; break;
-                case '>': token.kind = TokenKind::RAngle; break;
-                case ']': token.kind = TokenKind::RBracket; break;
-                case '(': token.kind = TokenKind::LParen; break;
-                case ')': token.kind = TokenKind::RParen; break;
-                case '?': token.kind = TokenKind::Question; break;
-                case '*': token.kind = TokenKind::Star; break;
-                case '+': token.kind = TokenKind::Plus; break;
-                case '|': token.kind = TokenKind::Pipe; break;
-                case '&': token.kind = TokenKind::Amp; break;
-                case '-': token.kind = TokenKind::Minus; break;
-                case '^': token.kind = TokenKind::Caret; break;
+                case '.':
+                    token.kind = TokenKind::Dot;
+                    break;
+                case '<':
+                    token.kind = TokenKind::LAngle;
+                    break;
+                case '>':
+                    token.kind = TokenKind::RAngle;
+                    break;
+                case ']':
+                    token.kind = TokenKind::RBracket;
+                    break;
+                case '(':
+                    token.kind = TokenKind::LParen;
+                    break;
+                case ')':
+                    token.kind = TokenKind::RParen;
+                    break;
+                case '?':
+                    token.kind = TokenKind::Question;
+                    break;
+                case '*':
+                    token.kind = TokenKind::Star;
+                    break;
+                case '+':
+                    token.kind = TokenKind::Plus;
+                    break;
+                case '|':
+                    token.kind = TokenKind::Pipe;
+                    break;
+                case '&':
+                    token.kind = TokenKind::Amp;
+                    break;
+                case '-':
+                    token.kind = TokenKind::Minus;
+                    break;
+                case '^':
+                    token.kind = TokenKind::Caret;
+                    break;
                 case '}':
                     return error(ErrorKind::UnmatchedBracket, "'}' without a matching '{'", {i, 1});
                 default: {
                     // Report the whole character, UTF-8 sequence included.
                     std::size_t length = 1;
-                    while (i + length < source.size() &&
-                           (static_cast<unsigned char>(source[i + length]) & 0xC0) == 0x80) {
+                    while (i + length < source.size()
+                           && (static_cast<unsigned char>(source[i + length]) & 0xC0) == 0x80) {
                         ++length;
                     }
                     return error(ErrorKind::UnknownSymbol,
-                                 "'" + std::string(source.substr(i, length)) +
-                                     "' is not part of the expression language",
+                                 "'" + std::string(source.substr(i, length))
+                                     + "' is not part of the expression language",
                                  {i, length}, notes_for_unknown(c));
                 }
             }
@@ -195,9 +231,12 @@ Expected<std::vector<Token>> tokenize(std::string_view source) {
 
 std::string describe(const Token& token) {
     switch (token.kind) {
-        case TokenKind::End: return "the end of the expression";
-        case TokenKind::Label: return "label '" + token.text + "'";
-        default: return "'" + token.text + "'";
+        case TokenKind::End:
+            return "the end of the expression";
+        case TokenKind::Label:
+            return "label '" + token.text + "'";
+        default:
+            return "'" + token.text + "'";
     }
 }
 

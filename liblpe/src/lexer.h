@@ -1,11 +1,11 @@
 // Tokens of the expression language (private to the parser).
 #pragma once
 
+#include "lpe/diagnostic.h"
+
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "lpe/diagnostic.h"
 
 namespace lpe::detail {
 

@@ -109,10 +109,12 @@ Expected<Dfa> Nfa::determinise(Fragment fragment, std::size_t max_states) const 
     std::vector<std::vector<int>> moves(m_letters);
     for (std::size_t i = 0; i < sets.size(); ++i) {
         if (sets.size() > max_states) {
-            return Diagnostic{Severity::Error, ErrorKind::TooManyStates,
-                              "the expression needs more than " + std::to_string(max_states) +
-                                  " automaton states",
-                              {}, {}};
+            return Diagnostic{Severity::Error,
+                              ErrorKind::TooManyStates,
+                              "the expression needs more than " + std::to_string(max_states)
+                                  + " automaton states",
+                              {},
+                              {}};
         }
         for (auto& move : moves) {
             move.clear();

@@ -2,10 +2,11 @@
 // construction) and determinised by subset construction. Private to the compiler.
 #pragma once
 
-#include <vector>
-
 #include "letter_set.h"
+
 #include "lpe/automaton.h"
+
+#include <vector>
 
 namespace lpe::detail {
 

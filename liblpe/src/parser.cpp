@@ -1,9 +1,9 @@
 // Recursive-descent parser for light path expressions; the grammar is in lpe/parser.h.
 #include "lpe/parser.h"
 
-#include <optional>
-
 #include "lexer.h"
+
+#include <optional>
 
 namespace lpe {
 
@@ -13,8 +13,8 @@ using detail::Token;
 using detail::TokenKind;
 
 bool is_quantifier(TokenKind k) {
-    return k == TokenKind::Question || k == TokenKind::Star || k == TokenKind::Plus ||
-           k == TokenKind::Repeat;
+    return k == TokenKind::Question || k == TokenKind::Star || k == TokenKind::Plus
+           || k == TokenKind::Repeat;
 }
 
 bool starts_unary(TokenKind k) {
@@ -27,8 +27,10 @@ bool starts_unary(TokenKind k) {
         case TokenKind::LBracket:
         case TokenKind::LBracketNot:
         case TokenKind::LParen:
-        case TokenKind::Caret: return true;
-        default: return false;
+        case TokenKind::Caret:
+            return true;
+        default:
+            return false;
     }
 }
 
@@ -53,8 +55,10 @@ public:
 
     Expected<Expression> run() {
         if (peek().kind == TokenKind::End) {
-            return Diagnostic{Severity::Error, ErrorKind::EmptyExpression,
-                              "the expression is empty", {0, 0},
+            return Diagnostic{Severity::Error,
+                              ErrorKind::EmptyExpression,
+                              "the expression is empty",
+                              {0, 0},
                               {"an expression matches whole paths, as in C.* (the beauty)"}};
         }
         Node root = parse_set_expr();
@@ -76,7 +80,10 @@ private:
     const Token& take() { return m_tokens[std::min(m_pos++, m_tokens.size() - 1)]; }
 
     // Records the first error; later ones are consequences of it.
-    void fail(ErrorKind kind, std::string message, SourceSpan span, std::vector<std::string> notes = {}) {
+    void fail(ErrorKind kind,
+              std::string message,
+              SourceSpan span,
+              std::vector<std::string> notes = {}) {
         if (!m_error) {
             m_error = Diagnostic{Severity::Error, kind, std::move(message), span, std::move(notes)};
         }
@@ -120,8 +127,8 @@ private:
             const Token& token = take();
             if (op && op->kind != token.kind) {
                 fail(ErrorKind::AmbiguousOperators,
-                     "'" + token.text + "' after '" + op->text +
-                         "' at the same level needs parentheses",
+                     "'" + token.text + "' after '" + op->text
+                         + "' at the same level needs parentheses",
                      token.span,
                      {"write (A|B)-C to subtract from the union, or A|(B-C) to subtract from B"});
                 return {};
@@ -236,17 +243,25 @@ private:
         node.kind = NodeKind::Repeat;
         node.span = join(item.span, q.span);
         switch (q.kind) {
-            case TokenKind::Question: node.min = 0, node.max = 1; break;
-            case TokenKind::Star: node.min = 0, node.max = -1; break;
-            case TokenKind::Plus: node.min = 1, node.max = -1; break;
-            default: node.min = q.min, node.max = q.max; break;
+            case TokenKind::Question:
+                node.min = 0, node.max = 1;
+                break;
+            case TokenKind::Star:
+                node.min = 0, node.max = -1;
+                break;
+            case TokenKind::Plus:
+                node.min = 1, node.max = -1;
+                break;
+            default:
+                node.min = q.min, node.max = q.max;
+                break;
         }
         node.children.push_back(std::move(item));
         if (is_quantifier(peek().kind)) {
-            fail(ErrorKind::BadQuantifier,
-                 "'" + peek().text + "' cannot follow another quantifier", peek().span,
-                 {"to repeat a repetition, put it in parentheses, as in (R" + q.text + ")" +
-                  peek().text});
+            fail(ErrorKind::BadQuantifier, "'" + peek().text + "' cannot follow another quantifier",
+                 peek().span,
+                 {"to repeat a repetition, put it in parentheses, as in (R" + q.text + ")"
+                  + peek().text});
             return {};
         }
         return node;
@@ -360,9 +375,15 @@ private:
                 take();
                 test.scatters = scatter_bit(*scatter_from_letter(token.text[0]));
                 break;
-            case TokenKind::Dot: take(); break;
-            case TokenKind::Label: test.labels.push_back(parse_label_item()); break;
-            case TokenKind::LAngle: test = parse_tuple(); break;
+            case TokenKind::Dot:
+                take();
+                break;
+            case TokenKind::Label:
+                test.labels.push_back(parse_label_item());
+                break;
+            case TokenKind::LAngle:
+                test = parse_tuple();
+                break;
             case TokenKind::LBracket:
             case TokenKind::LBracketNot:
                 if (starts_label_item()) {
@@ -370,7 +391,9 @@ private:
                     break;
                 }
                 return parse_set();
-            default: unexpected(token); break;
+            default:
+                unexpected(token);
+                break;
         }
         predicate.any_of.push_back(std::move(test));
         return predicate;
@@ -390,11 +413,15 @@ private:
                         return std::nullopt;
                     }
                     return members;
-                case TokenKind::Event: members.push_back({Member::Kind::Event, take(), {}}); break;
+                case TokenKind::Event:
+                    members.push_back({Member::Kind::Event, take(), {}});
+                    break;
                 case TokenKind::Scatter:
                     members.push_back({Member::Kind::Scatter, take(), {}});
                     break;
-                case TokenKind::Label: members.push_back({Member::Kind::Label, take(), {}}); break;
+                case TokenKind::Label:
+                    members.push_back({Member::Kind::Label, take(), {}});
+                    break;
                 case TokenKind::LAngle: {
                     if (!allow_tuples) {
                         fail(open.kind == TokenKind::LBracketNot ? ErrorKind::BadSet
@@ -418,7 +445,9 @@ private:
                 case TokenKind::LBracketNot:
                     fail(ErrorKind::BadSet, "sets cannot be nested", token.span);
                     return std::nullopt;
-                case TokenKind::End: fail_unclosed(open, ']'); return std::nullopt;
+                case TokenKind::End:
+                    fail_unclosed(open, ']');
+                    return std::nullopt;
                 case TokenKind::Question:
                 case TokenKind::Star:
                 case TokenKind::Plus:
@@ -451,8 +480,8 @@ private:
                     fail(ErrorKind::BadSet,
                          "a negated set lists one kind only: events, scattering types or labels",
                          m.token.span,
-                         {"'" + m.token.text + "' does not belong with '" +
-                          members->front().token.text + "'"});
+                         {"'" + m.token.text + "' does not belong with '"
+                          + members->front().token.text + "'"});
                     return {};
                 }
             }
@@ -462,15 +491,17 @@ private:
             return predicate;
         }
         // Members of one kind share a test, so [GS] is one <.[GS]> and [OB] one <[OB].>.
-        for (Member::Kind kind : {Member::Kind::Event, Member::Kind::Scatter, Member::Kind::Label}) {
+        for (Member::Kind kind :
+             {Member::Kind::Event, Member::Kind::Scatter, Member::Kind::Label}) {
             VertexTest test;
             if (fold_members(*members, kind, test, false)) {
                 predicate.any_of.push_back(std::move(test));
             }
         }
         for (Member& m : *members) {
-            const bool plain = m.tuple.labels.empty() &&
-                               ((m.tuple.scatters == kAllScatters) != (m.tuple.events == kAllEvents));
+            const bool plain =
+                m.tuple.labels.empty()
+                && ((m.tuple.scatters == kAllScatters) != (m.tuple.events == kAllEvents));
             if (m.kind == Member::Kind::Tuple && !plain) {
                 predicate.any_of.push_back(std::move(m.tuple));
             }
@@ -490,10 +521,12 @@ private:
         bool any = false;
         for (const Member& m : members) {
             // A tuple that only names events (<L.>) or only scatterings (<.D>) folds like a letter.
-            const bool plain_events = m.kind == Member::Kind::Tuple && m.tuple.labels.empty() &&
-                                      m.tuple.scatters == kAllScatters && m.tuple.events != kAllEvents;
-            const bool plain_scatters = m.kind == Member::Kind::Tuple && m.tuple.labels.empty() &&
-                                        m.tuple.events == kAllEvents && m.tuple.scatters != kAllScatters;
+            const bool plain_events = m.kind == Member::Kind::Tuple && m.tuple.labels.empty()
+                                      && m.tuple.scatters == kAllScatters
+                                      && m.tuple.events != kAllEvents;
+            const bool plain_scatters = m.kind == Member::Kind::Tuple && m.tuple.labels.empty()
+                                        && m.tuple.events == kAllEvents
+                                        && m.tuple.scatters != kAllScatters;
             if (kind == Member::Kind::Event && plain_events) {
                 events |= m.tuple.events;
                 any = true;
@@ -509,12 +542,17 @@ private:
             }
             any = true;
             switch (kind) {
-                case Member::Kind::Event: events |= event_bit(*event_from_letter(m.token.text[0])); break;
+                case Member::Kind::Event:
+                    events |= event_bit(*event_from_letter(m.token.text[0]));
+                    break;
                 case Member::Kind::Scatter:
                     scatters |= scatter_bit(*scatter_from_letter(m.token.text[0]));
                     break;
-                case Member::Kind::Label: labels.labels.push_back(m.token.text); break;
-                case Member::Kind::Tuple: break;
+                case Member::Kind::Label:
+                    labels.labels.push_back(m.token.text);
+                    break;
+                case Member::Kind::Tuple:
+                    break;
             }
         }
         if (!any) {
@@ -563,10 +601,11 @@ private:
                     }
                     if (!test.satisfiable()) {
                         m_warnings.push_back(Diagnostic{
-                            Severity::Warning, ErrorKind::NeverMatches,
+                            Severity::Warning,
+                            ErrorKind::NeverMatches,
                             std::string(m_source.substr(open.span.offset,
-                                                        token.span.offset + 1 - open.span.offset)) +
-                                " matches no vertex",
+                                                        token.span.offset + 1 - open.span.offset))
+                                + " matches no vertex",
                             join(open.span, token.span),
                             {"C, V, L, O and B vertices have no scattering type"}});
                     }
@@ -604,7 +643,9 @@ private:
                 case TokenKind::LAngle:
                     fail(ErrorKind::BadTuple, "tuples cannot be nested", token.span);
                     return {};
-                case TokenKind::End: fail_unclosed(open, '>'); return {};
+                case TokenKind::End:
+                    fail_unclosed(open, '>');
+                    return {};
                 case TokenKind::Question:
                 case TokenKind::Star:
                 case TokenKind::Plus:
@@ -641,25 +682,25 @@ private:
                 fail(ErrorKind::BadSet,
                      "a set inside a tuple lists one kind only: events, scattering types or labels",
                      m.token.span,
-                     {"'" + m.token.text + "' does not belong with '" + members->front().token.text +
-                      "'"});
+                     {"'" + m.token.text + "' does not belong with '" + members->front().token.text
+                      + "'"});
                 return false;
             }
         }
-        if ((kind == Member::Kind::Event && slot != Slot::Event) ||
-            (kind == Member::Kind::Scatter && slot != Slot::Scatter)) {
-            fail(ErrorKind::BadTuple,
-                 "this set is out of place: a tuple lists the event type, then the scattering "
-                 "type, then labels",
-                 join(open.span, m_tokens[m_pos - 1].span),
-                 kind == Member::Kind::Scatter && slot == Slot::Event
-                     ? std::vector<std::string>{"write <." +
-                                                std::string(m_source.substr(
-                                                    open.span.offset,
-                                                    m_tokens[m_pos - 1].span.offset + 1 -
-                                                        open.span.offset)) +
-                                                "> for any event with those scattering types"}
-                     : std::vector<std::string>{});
+        if ((kind == Member::Kind::Event && slot != Slot::Event)
+            || (kind == Member::Kind::Scatter && slot != Slot::Scatter)) {
+            fail(
+                ErrorKind::BadTuple,
+                "this set is out of place: a tuple lists the event type, then the scattering "
+                "type, then labels",
+                join(open.span, m_tokens[m_pos - 1].span),
+                kind == Member::Kind::Scatter && slot == Slot::Event
+                    ? std::vector<std::string>{"write <."
+                                               + std::string(m_source.substr(
+                                                   open.span.offset, m_tokens[m_pos - 1].span.offset
+                                                                         + 1 - open.span.offset))
+                                               + "> for any event with those scattering types"}
+                    : std::vector<std::string>{});
             return false;
         }
         fold_members(*members, kind, test, negated);
@@ -671,10 +712,10 @@ private:
     struct DepthGuard {
         DepthGuard(Parser& parser, const Token& token) : m_parser(parser) {
             if (++m_parser.m_depth > kMaxNesting) {
-                m_parser.fail(ErrorKind::SyntaxError,
-                              "the expression nests deeper than " + std::to_string(kMaxNesting) +
-                                  " levels",
-                              token.span);
+                m_parser.fail(
+                    ErrorKind::SyntaxError,
+                    "the expression nests deeper than " + std::to_string(kMaxNesting) + " levels",
+                    token.span);
             }
         }
         ~DepthGuard() { --m_parser.m_depth; }

@@ -5,13 +5,20 @@ namespace lpe {
 
 namespace {
 
-Diagnostic path_error(std::string message, std::size_t offset, std::size_t length,
+Diagnostic path_error(std::string message,
+                      std::size_t offset,
+                      std::size_t length,
                       std::vector<std::string> notes = {}) {
-    return Diagnostic{Severity::Error, ErrorKind::BadPath, std::move(message), {offset, length},
+    return Diagnostic{Severity::Error,
+                      ErrorKind::BadPath,
+                      std::move(message),
+                      {offset, length},
                       std::move(notes)};
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
 
 // Parses the vertex in text[begin, end), reporting positions relative to the whole text.
 Expected<Vertex> parse_vertex_at(std::string_view text, std::size_t begin, std::size_t end) {
@@ -42,10 +49,12 @@ Expected<Vertex> parse_vertex_at(std::string_view text, std::size_t begin, std::
         const std::string_view s = k < fields.size() ? field(k) : std::string_view();
         const auto scatter = s.size() == 1 ? scatter_from_letter(s[0]) : std::nullopt;
         if (!scatter) {
-            return path_error(std::string("a ") + (v.event == EventType::Reflection ? "reflection" : "transmission") +
-                                  " vertex needs a scattering type",
-                              k < fields.size() ? fields[k].first : end, k < fields.size() ? s.size() : 0,
-                              {std::string("write ") + event_letter(v.event) + ":D, :G, :S or :s"});
+            return path_error(
+                std::string("a ")
+                    + (v.event == EventType::Reflection ? "reflection" : "transmission")
+                    + " vertex needs a scattering type",
+                k < fields.size() ? fields[k].first : end, k < fields.size() ? s.size() : 0,
+                {std::string("write ") + event_letter(v.event) + ":D, :G, :S or :s"});
         }
         v.scatter = *scatter;
         ++k;
@@ -56,9 +65,9 @@ Expected<Vertex> parse_vertex_at(std::string_view text, std::size_t begin, std::
         const std::string_view f = field(k);
         const std::size_t at = fields[k].first;
         if (f.size() == 1 && scatter_from_letter(f[0])) {
-            return path_error(std::string("'") + event_letter(v.event) +
-                                  "' vertices have no scattering type",
-                              at, 1);
+            return path_error(
+                std::string("'") + event_letter(v.event) + "' vertices have no scattering type", at,
+                1);
         }
         if (f == "delta") {
             if (v.event != EventType::Light) {
@@ -69,10 +78,11 @@ Expected<Vertex> parse_vertex_at(std::string_view text, std::size_t begin, std::
         }
         const std::size_t eq = f.find('=');
         const std::string_view key = f.substr(0, eq);
-        const std::string_view value = eq == std::string_view::npos ? std::string_view() : f.substr(eq + 1);
+        const std::string_view value =
+            eq == std::string_view::npos ? std::string_view() : f.substr(eq + 1);
         if (eq == std::string_view::npos || value.empty()) {
-            return path_error("expected o=NAME, m=NAME, lobe=coat, lobe=sheen or delta, found '" +
-                                  std::string(f) + "'",
+            return path_error("expected o=NAME, m=NAME, lobe=coat, lobe=sheen or delta, found '"
+                                  + std::string(f) + "'",
                               at, std::max<std::size_t>(1, f.size()));
         }
         if (key == "o") {
@@ -93,8 +103,8 @@ Expected<Vertex> parse_vertex_at(std::string_view text, std::size_t begin, std::
             }
             const std::optional<Lobe> lobe = lobe_from_name(value);
             if (!lobe) {
-                return path_error("unknown lobe '" + std::string(value) + "'", at + eq + 1, value.size(),
-                                  {"the lobe labels are coat and sheen"});
+                return path_error("unknown lobe '" + std::string(value) + "'", at + eq + 1,
+                                  value.size(), {"the lobe labels are coat and sheen"});
             }
             v.lobe = *lobe;
         } else {
@@ -134,7 +144,8 @@ Expected<Path> parse_path(std::string_view text) {
     }
     // Whole paths only: camera first, emitter last, scattering vertices between.
     if (path.empty()) {
-        return path_error("the path is empty", 0, 0, {"a path runs from the camera to an emitter, as in C R:D L"});
+        return path_error("the path is empty", 0, 0,
+                          {"a path runs from the camera to an emitter, as in C R:D L"});
     }
     if (path.front().event != EventType::Camera) {
         return path_error("a path starts at the camera (C)", starts.front(), 1);
@@ -146,8 +157,9 @@ Expected<Path> parse_path(std::string_view text) {
             return path_error("the camera (C) can only start a path", starts[k], 1);
         }
         if (is_emitter_event(e) && !last) {
-            return path_error(std::string("the emitter '") + event_letter(e) + "' must end the path",
-                              starts[k], 1);
+            return path_error(
+                std::string("the emitter '") + event_letter(e) + "' must end the path", starts[k],
+                1);
         }
     }
     if (!is_emitter_event(path.back().event)) {

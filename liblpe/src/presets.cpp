@@ -12,14 +12,17 @@ const std::vector<Preset>& presets() {
     static const std::vector<Preset> kPresets = {
         // Render-element equivalents.
         {"beauty", "C.*", "RGB: every light path"},
-        {"self_illumination", "C[OL]", "Self-illumination: lights and emissive objects seen directly"},
+        {"self_illumination", "C[OL]",
+         "Self-illumination: lights and emissive objects seen directly"},
         {"background", "CB", "Background seen directly"},
         {"lighting", "C<RD>L", "Lighting: direct diffuse reflection"},
         {"specular", "C<R[GS]>L", "Specular: direct glossy and singular reflection"},
         {"gi", "C<RD>(.+L|.*[OB])", "GI: indirect light on diffuse surfaces"},
         {"sss", "C<TD>.+L", "SSS: light through diffuse transmission"},
-        {"reflection", "C<R[GS]>.+L", "Reflection: indirect light in glossy and singular reflections"},
-        {"refraction", "C<T[GS]>.+L", "Refraction: indirect light through glossy and singular refraction"},
+        {"reflection", "C<R[GS]>.+L",
+         "Reflection: indirect light in glossy and singular reflections"},
+        {"refraction", "C<T[GS]>.+L",
+         "Refraction: indirect light through glossy and singular refraction"},
         {"atmosphere", "CV.*", "Atmosphere: light scattered by volumes"},
         // Light-select equivalents.
         {"direct_illumination", "CRL", "Direct illumination: one reflection, then a light"},
@@ -39,7 +42,8 @@ const std::vector<Preset>& presets() {
         {"lighting_through_refraction", "C<T[GS]>+<RD>L",
          "Lighting on diffuse surfaces seen through one or more refractions"},
         {"sss_direct", "C<TD>+L", "SSS seen directly"},
-        {"sss_behind_specular", "C<[RT][SG]>+<TD>.+L", "SSS seen only behind reflection or refraction"},
+        {"sss_behind_specular", "C<[RT][SG]>+<TD>.+L",
+         "SSS seen only behind reflection or refraction"},
         // Layered materials.
         {"coat", "C<R[GS]'mcoat'>L", "Coat: direct light in the coat layer"},
         {"coat_indirect", "C<R[GS]'mcoat'>.+L", "Coat: indirect light in the coat layer"},
@@ -69,7 +73,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
         row[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j) {
             const std::size_t above = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+            row[j] =
+                std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
             diagonal = above;
         }
     }

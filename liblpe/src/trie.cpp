@@ -26,7 +26,8 @@ SignatureTrie::NodeId SignatureTrie::insert(const KindId* signature, std::size_t
     return node;
 }
 
-std::vector<std::uint8_t> evaluate(const SignatureTrie& trie, const std::vector<const KindDfa*>& dfas) {
+std::vector<std::uint8_t> evaluate(const SignatureTrie& trie,
+                                   const std::vector<const KindDfa*>& dfas) {
     // Parents precede children, so one forward pass sees every parent state before it is used.
     const std::size_t e = dfas.size();
     const std::size_t n = trie.size();

@@ -36,3 +36,12 @@ lpe_cli_test(presets 0 presets)
 lpe_cli_test(unknown_flag 2 match --frobnicate "CL" "C L")
 lpe_cli_test(no_subcommand 2)
 lpe_cli_test(bad_max_states 2 --max-states 3 explain "CL")
+
+# The bundled example: the AOV file partitions the beauty, V-Ray's render elements do not.
+lpe_cli_test(example_beauty_partition 0 check --aov-file ${PROJECT_SOURCE_DIR}/examples/beauty_partition/aovs.txt)
+lpe_cli_test(example_vray_render_elements 1 check --aov-file
+             ${PROJECT_SOURCE_DIR}/examples/beauty_partition/vray_render_elements.txt)
+lpe_cli_test(aov_file_bad_expression 2 check --aov-file ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad_expression.txt)
+lpe_cli_test(aov_file_unknown_preset 2 check --aov-file ${CMAKE_CURRENT_SOURCE_DIR}/inputs/unknown_preset.txt)
+lpe_cli_test(aov_file_missing 2 check --aov-file ${CMAKE_CURRENT_SOURCE_DIR}/inputs/does_not_exist.txt)
+lpe_cli_test(check_without_aovs 2 check)

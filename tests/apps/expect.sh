@@ -15,8 +15,11 @@ trap 'rm -f "$out" "$err"' EXIT
 status=$?
 
 actual=$(printf '[stdout]\n%s\n[stderr]\n%s\n' "$(cat "$out")" "$(cat "$err")")
-# The program's own path varies with the build directory: print it as its name.
+# Paths vary with the checkout and build directories: print the program by its name and
+# files relative to the project root.
 actual=${actual//$1/$(basename "$1")}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+actual=${actual//$root\//}
 
 if [[ "$golden" != "-" && "${LPE_UPDATE_REFS:-}" == "1" ]]; then
     printf '%s\n' "$actual" >"$golden"

@@ -1,17 +1,17 @@
 // Golden tests of error messages: each invalid expression in expressions.golden must produce
 // exactly the text recorded there, caret included. LPE_UPDATE_REFS=1 rewrites the file.
+#include "lpe/automaton.h"
+#include "lpe/diagnostic.h"
+
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "lpe/automaton.h"
-#include "lpe/diagnostic.h"
 
 namespace lpe {
 namespace {
@@ -22,7 +22,8 @@ struct GoldenCase {
     std::string expected;
 };
 
-const std::string kGoldenPath = std::string(LPE_SOURCE_DIR) + "/tests/diagnostics/expressions.golden";
+const std::string kGoldenPath =
+    std::string(LPE_SOURCE_DIR) + "/tests/diagnostics/expressions.golden";
 
 // Blocks: "=== name", then "expr: <expression>", then the expected text up to the next block.
 std::vector<GoldenCase> load_cases() {
@@ -92,8 +93,8 @@ TEST(DiagnosticsFileTest, UpdateReferencesWhenAsked) {
     std::ofstream out(kGoldenPath + ".tmp");
     out << header.str();
     for (const GoldenCase& c : load_cases()) {
-        out << "=== " << c.name << "\nexpr: " << c.expression << "\n" << actual_text(c.expression)
-            << "\n\n";
+        out << "=== " << c.name << "\nexpr: " << c.expression << "\n"
+            << actual_text(c.expression) << "\n\n";
     }
     out.close();
     ASSERT_EQ(std::rename((kGoldenPath + ".tmp").c_str(), kGoldenPath.c_str()), 0);

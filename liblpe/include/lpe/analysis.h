@@ -7,14 +7,14 @@
 // vertex kinds of a log.
 #pragma once
 
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "lpe/alphabet.h"
 #include "lpe/automaton.h"
 #include "lpe/diagnostic.h"
 #include "lpe/expression.h"
+
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace lpe {
 

@@ -7,15 +7,15 @@
 // one class, so the DFA over classes decides every vertex kind a log can hold.
 #pragma once
 
+#include "lpe/alphabet.h"
+#include "lpe/diagnostic.h"
+#include "lpe/expression.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include "lpe/alphabet.h"
-#include "lpe/diagnostic.h"
-#include "lpe/expression.h"
 
 namespace lpe {
 
@@ -70,8 +70,7 @@ class LetterClasses {
 public:
     /// Classes of `vertices` under `predicates` (their order fixes the class order: the class of
     /// the first vertex is 0, and so on). `vertices` should be sorted simplest first.
-    LetterClasses(const std::vector<Vertex>& vertices,
-                  std::vector<VertexPredicate> predicates);
+    LetterClasses(const std::vector<Vertex>& vertices, std::vector<VertexPredicate> predicates);
 
     std::size_t size() const { return m_representatives.size(); }
     const Vertex& representative(std::size_t cls) const { return m_representatives[cls]; }

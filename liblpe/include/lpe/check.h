@@ -9,11 +9,8 @@ namespace lpe::detail {
 [[noreturn]] void check_failed(const char* file, int line, const std::string& what);
 
 template <typename A, typename B>
-[[noreturn]] void check_op_failed(const char* file,
-                                  int line,
-                                  const char* expr,
-                                  const A& a,
-                                  const B& b) {
+[[noreturn]] void check_op_failed(
+    const char* file, int line, const char* expr, const A& a, const B& b) {
     std::ostringstream out;
     out << expr << " with " << a << " vs " << b;
     check_failed(file, line, out.str());
@@ -21,21 +18,21 @@ template <typename A, typename B>
 
 }  // namespace lpe::detail
 
-#define LPE_CHECK(cond)                                          \
-    do {                                                         \
-        if (!(cond)) {                                           \
+#define LPE_CHECK(cond)                                             \
+    do {                                                            \
+        if (!(cond)) {                                              \
             ::lpe::detail::check_failed(__FILE__, __LINE__, #cond); \
-        }                                                        \
+        }                                                           \
     } while (false)
 
-#define LPE_CHECK_OP(a, op, b)                                                       \
-    do {                                                                             \
-        const auto& lpe_check_a = (a);                                               \
-        const auto& lpe_check_b = (b);                                               \
-        if (!(lpe_check_a op lpe_check_b)) {                                         \
-            ::lpe::detail::check_op_failed(__FILE__, __LINE__, #a " " #op " " #b,    \
-                                           lpe_check_a, lpe_check_b);                \
-        }                                                                            \
+#define LPE_CHECK_OP(a, op, b)                                                                 \
+    do {                                                                                       \
+        const auto& lpe_check_a = (a);                                                         \
+        const auto& lpe_check_b = (b);                                                         \
+        if (!(lpe_check_a op lpe_check_b)) {                                                   \
+            ::lpe::detail::check_op_failed(__FILE__, __LINE__, #a " " #op " " #b, lpe_check_a, \
+                                           lpe_check_b);                                       \
+        }                                                                                      \
     } while (false)
 
 #define LPE_CHECK_EQ(a, b) LPE_CHECK_OP(a, ==, b)

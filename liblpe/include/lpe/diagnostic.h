@@ -4,14 +4,14 @@
 // which computes line and column from the byte offset only when the message is printed.
 #pragma once
 
+#include "lpe/check.h"
+
 #include <cstddef>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
-
-#include "lpe/check.h"
 
 namespace lpe {
 
@@ -25,21 +25,21 @@ enum class Severity { Error, Warning };
 
 /// What went wrong, as a family a caller can test for; the message says the particulars.
 enum class ErrorKind {
-    SyntaxError,        ///< a character or token that does not belong where it is
-    UnknownSymbol,      ///< a letter that is not an event, a scattering type or an operator
-    UnclosedBracket,    ///< '(' '<' '[' '{' or a quote without its closer
-    UnmatchedBracket,   ///< a closer without its opener
-    EmptyGroup,         ///< (), <>, [], '' or an empty alternative
-    EmptyExpression,    ///< nothing but whitespace
-    BadQuantifier,      ///< stacked, misplaced or inside a tuple
-    BadRepeatCount,     ///< {n,m} with n > m, or a count above the limit
-    BadTuple,           ///< a tuple slot in the wrong order, or a nested tuple
-    BadSet,             ///< a negated set mixing kinds, or '.' in a set
-    AmbiguousOperators, ///< '|' and '-' mixed at one level without parentheses
-    TooManyStates,      ///< the automaton would exceed its state limit
-    BadPath,            ///< a path in the debug notation that is malformed or not well-formed
-    UnknownName,        ///< an unknown preset or AOV name
-    NeverMatches,       ///< (warning) an item that can match no vertex
+    SyntaxError,         ///< a character or token that does not belong where it is
+    UnknownSymbol,       ///< a letter that is not an event, a scattering type or an operator
+    UnclosedBracket,     ///< '(' '<' '[' '{' or a quote without its closer
+    UnmatchedBracket,    ///< a closer without its opener
+    EmptyGroup,          ///< (), <>, [], '' or an empty alternative
+    EmptyExpression,     ///< nothing but whitespace
+    BadQuantifier,       ///< stacked, misplaced or inside a tuple
+    BadRepeatCount,      ///< {n,m} with n > m, or a count above the limit
+    BadTuple,            ///< a tuple slot in the wrong order, or a nested tuple
+    BadSet,              ///< a negated set mixing kinds, or '.' in a set
+    AmbiguousOperators,  ///< '|' and '-' mixed at one level without parentheses
+    TooManyStates,       ///< the automaton would exceed its state limit
+    BadPath,             ///< a path in the debug notation that is malformed or not well-formed
+    UnknownName,         ///< an unknown preset or AOV name
+    NeverMatches,        ///< (warning) an item that can match no vertex
 };
 
 /// A short, stable name for the kind ("unclosed bracket"), printed before the message.

@@ -2,12 +2,12 @@
 // whose leaves are single-vertex predicates.
 #pragma once
 
+#include "lpe/alphabet.h"
+#include "lpe/diagnostic.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include "lpe/alphabet.h"
-#include "lpe/diagnostic.h"
 
 namespace lpe {
 
@@ -29,8 +29,12 @@ struct LabelTest {
 /// Bit masks over EventType and Scatter values (bit i is the enumerator with value i).
 constexpr std::uint8_t kAllEvents = (1u << kEventTypeCount) - 1;
 constexpr std::uint8_t kAllScatters = (1u << kScatterCount) - 1;
-constexpr std::uint8_t event_bit(EventType e) { return std::uint8_t(1u << unsigned(e)); }
-constexpr std::uint8_t scatter_bit(Scatter s) { return std::uint8_t(1u << unsigned(s)); }
+constexpr std::uint8_t event_bit(EventType e) {
+    return std::uint8_t(1u << unsigned(e));
+}
+constexpr std::uint8_t scatter_bit(Scatter s) {
+    return std::uint8_t(1u << unsigned(s));
+}
 
 /// One tuple <events scatters labels...>: every part must hold.
 struct VertexTest {

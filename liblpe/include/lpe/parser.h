@@ -41,10 +41,10 @@
 // (C<RD>.*O)|(CO)  C<RD>(.+L|.*[OB])-(C<RD>.*B)  C[<L.>O]  ^(C<RD>.*) & C.*L
 #pragma once
 
-#include <string_view>
-
 #include "lpe/diagnostic.h"
 #include "lpe/expression.h"
+
+#include <string_view>
 
 namespace lpe {
 

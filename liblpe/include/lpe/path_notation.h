@@ -8,11 +8,11 @@
 // or directional light (L only; invisible to expressions). Each field appears at most once.
 #pragma once
 
-#include <string>
-#include <string_view>
-
 #include "lpe/alphabet.h"
 #include "lpe/diagnostic.h"
+
+#include <string>
+#include <string_view>
 
 namespace lpe {
 

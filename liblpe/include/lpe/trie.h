@@ -2,12 +2,12 @@
 // of many expressions over every node: state[node] = next[state[parent]][kind[node]].
 #pragma once
 
+#include "lpe/alphabet.h"
+#include "lpe/automaton.h"
+
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
-
-#include "lpe/alphabet.h"
-#include "lpe/automaton.h"
 
 namespace lpe {
 
@@ -41,6 +41,7 @@ private:
 
 /// Runs every DFA over every node in one pass. Returns, for node n and expression e,
 /// accepted[n * dfas.size() + e]: whether the signature ending at n matches e.
-std::vector<std::uint8_t> evaluate(const SignatureTrie& trie, const std::vector<const KindDfa*>& dfas);
+std::vector<std::uint8_t> evaluate(const SignatureTrie& trie,
+                                   const std::vector<const KindDfa*>& dfas);
 
 }  // namespace lpe

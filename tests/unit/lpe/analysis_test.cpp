@@ -2,10 +2,10 @@
 // overlap, gap and difference comes with its shortest witness path.
 #include "lpe/analysis.h"
 
-#include <gtest/gtest.h>
-
 #include "lpe/parser.h"
 #include "lpe/path_notation.h"
+
+#include <gtest/gtest.h>
 
 namespace lpe {
 namespace {
@@ -49,16 +49,14 @@ TEST(AnalysisTest, TheThreeGiSourcesPartitionGi) {
 }
 
 TEST(AnalysisTest, BeautyWithoutCoatPlusCoatIsTheBeauty) {
-    EXPECT_TRUE(
-        partition({{"beauty_no_coat", "(C.*)-(C.'mcoat'.*)"}, {"coat_all", "C.'mcoat'.*"}})
-            .partitions());
-    EXPECT_TRUE(partition({{"not_m1", "C.[^'m1'].*"}, {"m1", "C.'m1'.*"}}).partitions());
-    EXPECT_TRUE(partition({{"cube", "C<RD'cube'>L"}, {"rest", "(C<RD>L)-(C<RD'cube'>L)"}},
-                          "C<RD>L")
+    EXPECT_TRUE(partition({{"beauty_no_coat", "(C.*)-(C.'mcoat'.*)"}, {"coat_all", "C.'mcoat'.*"}})
                     .partitions());
-    EXPECT_TRUE(
-        partition({{"no_env", "C<RD>(.+L|.*[OB])-(C<RD>.*B)"}, {"env", "C<RD>.*B"}}, "C<RD>(.+L|.*[OB])")
-            .partitions());
+    EXPECT_TRUE(partition({{"not_m1", "C.[^'m1'].*"}, {"m1", "C.'m1'.*"}}).partitions());
+    EXPECT_TRUE(partition({{"cube", "C<RD'cube'>L"}, {"rest", "(C<RD>L)-(C<RD'cube'>L)"}}, "C<RD>L")
+                    .partitions());
+    EXPECT_TRUE(partition({{"no_env", "C<RD>(.+L|.*[OB])-(C<RD>.*B)"}, {"env", "C<RD>.*B"}},
+                          "C<RD>(.+L|.*[OB])")
+                    .partitions());
 }
 
 TEST(AnalysisTest, GapsComeWithTheirShortestPaths) {
@@ -71,7 +69,8 @@ TEST(AnalysisTest, GapsComeWithTheirShortestPaths) {
 }
 
 TEST(AnalysisTest, OverlapsComeWithTheirShortestPaths) {
-    const PartitionReport r = partition({{"all", "C.*"}, {"direct", "C<RD>L"}, {"sss", "C<TD>.+L"}});
+    const PartitionReport r =
+        partition({{"all", "C.*"}, {"direct", "C<RD>L"}, {"sss", "C<TD>.+L"}});
     ASSERT_EQ(r.overlaps.size(), 2u);
     EXPECT_EQ(r.overlaps[0].first, 0u);
     EXPECT_EQ(r.overlaps[0].second, 1u);
@@ -83,18 +82,22 @@ TEST(AnalysisTest, OverlapsComeWithTheirShortestPaths) {
 TEST(AnalysisTest, VRayRenderElementsLeaveGaps) {
     // V-Ray's reflection and refraction elements end at lights only: emissive and environment
     // reflections fall through. The analysis finds that without a render.
-    const PartitionReport r = partition({{"self_illumination", "C[OL]"}, {"background", "CB"},
-                                         {"lighting", "C<RD>L"}, {"gi", "C<RD>(.+L|.*[OB])"},
-                                         {"specular", "C<R[GS]>L"}, {"reflection", "C<R[GS]>.+L"},
-                                         {"refraction", "C<T[GS]>.+L"}, {"sss", "C<TD>.+L"}});
+    const PartitionReport r = partition({{"self_illumination", "C[OL]"},
+                                         {"background", "CB"},
+                                         {"lighting", "C<RD>L"},
+                                         {"gi", "C<RD>(.+L|.*[OB])"},
+                                         {"specular", "C<R[GS]>L"},
+                                         {"reflection", "C<R[GS]>.+L"},
+                                         {"refraction", "C<T[GS]>.+L"},
+                                         {"sss", "C<TD>.+L"}});
     EXPECT_TRUE(r.disjoint());
     ASSERT_FALSE(r.gaps.empty());
     EXPECT_EQ(format_path(r.gaps[0]), "C R:G O");
 }
 
 TEST(AnalysisTest, AovsOutsideTheUniverseAndEmptyAovs) {
-    const PartitionReport r = partition({{"lighting", "C<RD>L"}, {"bg", "CB"}, {"never", "RC.*"}},
-                                        "C<RD>L");
+    const PartitionReport r =
+        partition({{"lighting", "C<RD>L"}, {"bg", "CB"}, {"never", "RC.*"}}, "C<RD>L");
     ASSERT_EQ(r.outside.size(), 1u);
     EXPECT_EQ(r.outside[0].aov, 1u);
     EXPECT_EQ(format_path(r.outside[0].witness), "C B");

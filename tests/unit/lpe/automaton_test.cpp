@@ -2,10 +2,10 @@
 // vertex kinds, and the state limit.
 #include "lpe/automaton.h"
 
-#include <gtest/gtest.h>
-
 #include "lpe/parser.h"
 #include "lpe/path_notation.h"
+
+#include <gtest/gtest.h>
 
 namespace lpe {
 namespace {
@@ -90,7 +90,8 @@ TEST(AutomatonTest, StateLimitIsAClearError) {
     // The same shape with a small n is fine.
     EXPECT_TRUE(CompiledExpression::compile("C.*R.{6}L", 20000).has_value());
     // Nested counted repeats are stopped before the automaton is built.
-    Expected<CompiledExpression> nested = CompiledExpression::compile("C((.{256}){256}){256}L", 1000);
+    Expected<CompiledExpression> nested =
+        CompiledExpression::compile("C((.{256}){256}){256}L", 1000);
     ASSERT_FALSE(nested.has_value());
     EXPECT_EQ(nested.errors().front().kind, ErrorKind::TooManyStates);
 }

@@ -13,8 +13,8 @@ namespace {
 
 std::string explicit_form(const std::string& source) {
     Expected<Expression> parsed = parse_expression(source);
-    EXPECT_TRUE(parsed.has_value()) << source << ": "
-                                    << (parsed ? "" : parsed.errors().front().message);
+    EXPECT_TRUE(parsed.has_value())
+        << source << ": " << (parsed ? "" : parsed.errors().front().message);
     return parsed ? to_explicit_string(parsed->root) : "";
 }
 
@@ -48,7 +48,8 @@ TEST(ParserTest, EveryExampleInTheGrammarCommentParses) {
     std::vector<std::string> examples;
     for (std::size_t at = 0; at < block.size();) {
         const std::size_t next = std::min(block.find("  ", at), block.size());
-        std::string item = std::regex_replace(block.substr(at, next - at), std::regex("^ +| +$"), "");
+        std::string item =
+            std::regex_replace(block.substr(at, next - at), std::regex("^ +| +$"), "");
         if (!item.empty()) {
             examples.push_back(item);
         }

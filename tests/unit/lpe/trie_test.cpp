@@ -1,11 +1,11 @@
 // Tests of the signature trie and the one-pass evaluation of many expressions over it.
 #include "lpe/trie.h"
 
+#include "lpe/path_notation.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "lpe/path_notation.h"
 
 namespace lpe {
 namespace {
@@ -26,7 +26,8 @@ TEST(TrieTest, SharesPrefixesAndKeepsParentsFirst) {
 
 TEST(TrieTest, EvaluationEqualsRunningEachSignature) {
     VertexKindTable kinds;
-    for (const char* v : {"C", "R:D", "R:D:o=1", "R:G:lobe=coat", "T:S", "T:D", "L:o=key", "O", "B"}) {
+    for (const char* v :
+         {"C", "R:D", "R:D:o=1", "R:G:lobe=coat", "T:S", "T:D", "L:o=key", "O", "B"}) {
         kinds.intern(parse_vertex(v).value());
     }
     std::vector<CompiledExpression> expressions;
