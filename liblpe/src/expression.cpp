@@ -147,15 +147,95 @@ std::string joined(const Node& node, const char* op) {
 
 }  // namespace
 
-std::string to_explicit_string(const VertexPredicate& predicate) {
-    if (predicate.any_of.size() == 1) {
-        return vertex_test_string(predicate.any_of[0]);
+namespace {
+
+bool only_events(const VertexTest& t) {
+    return t.labels.empty() && t.scatters == kAllScatters && t.events != kAllEvents;
+}
+bool only_scatters(const VertexTest& t) {
+    return t.labels.empty() && t.events == kAllEvents && t.scatters != kAllScatters
+           && (t.scatters & scatter_bit(Scatter::None)) == 0;
+}
+bool only_labels(const VertexTest& t) {
+    return t.events == kAllEvents && t.scatters == kAllScatters && t.labels.size() == 1
+           && t.labels[0].mode == LabelTest::Mode::AnyOf;
+}
+
+std::string letters_of(const VertexTest& t) {
+    std::string letters;
+    if (only_events(t)) {
+        for (int e = 0; e < kEventTypeCount; ++e) {
+            if ((t.events >> e) & 1u) {
+                letters += event_letter(EventType(e));
+            }
+        }
+    } else if (only_scatters(t)) {
+        for (int s = 1; s < kScatterCount; ++s) {
+            if ((t.scatters >> s) & 1u) {
+                letters += scatter_letter(Scatter(s));
+            }
+        }
+    } else {
+        for (const std::string& label : t.labels[0].labels) {
+            letters += quoted(label);
+        }
     }
+    return letters;
+}
+
+}  // namespace
+
+VertexPredicate canonical_union(const std::vector<VertexTest>& members) {
+    VertexTest events;
+    events.events = 0;
+    VertexTest scatters;
+    scatters.scatters = 0;
+    VertexTest labels;
+    labels.labels.push_back(LabelTest{});
+    std::vector<VertexTest> others;
+    for (const VertexTest& t : members) {
+        if (only_events(t)) {
+            events.events |= t.events;
+        } else if (only_scatters(t)) {
+            scatters.scatters |= t.scatters;
+        } else if (only_labels(t)) {
+            const std::vector<std::string>& l = t.labels[0].labels;
+            labels.labels[0].labels.insert(labels.labels[0].labels.end(), l.begin(), l.end());
+        } else {
+            others.push_back(t);
+        }
+    }
+    VertexPredicate out;
+    if (events.events != 0) {
+        out.any_of.push_back(events);
+    }
+    if (scatters.scatters != 0) {
+        out.any_of.push_back(scatters);
+    }
+    if (!labels.labels[0].labels.empty()) {
+        out.any_of.push_back(labels);
+    }
+    out.any_of.insert(out.any_of.end(), others.begin(), others.end());
+    return out;
+}
+
+std::string to_explicit_string(const VertexPredicate& predicate) {
+    const VertexPredicate canonical = canonical_union(predicate.any_of);
+    if (canonical.any_of.size() == 1) {
+        return vertex_test_string(canonical.any_of[0]);
+    }
+    // A set lists letters and labels bare (a set cannot hold a set); other members are tuples.
     std::string out = "[";
-    for (const VertexTest& test : predicate.any_of) {
-        std::string member = vertex_test_string(test);
-        // Inside a set, a bare letter is that letter; anything wider keeps its tuple.
-        out += member == "." ? "<..>" : member;
+    for (const VertexTest& test : canonical.any_of) {
+        if (only_events(test) || only_scatters(test) || only_labels(test)) {
+            out += letters_of(test);
+            continue;
+        }
+        out += "<" + event_mask_string(test.events) + scatter_mask_string(test.scatters);
+        for (const LabelTest& label : test.labels) {
+            out += label_test_string(label);
+        }
+        out += ">";
     }
     return out + "]";
 }

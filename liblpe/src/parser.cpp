@@ -306,11 +306,16 @@ private:
             return {};
         }
         // Label items right after a vertex qualify it: R'1' is <R.'1'>.
+        bool qualified = false;
         while (starts_label_item()) {
             const LabelTest test = parse_label_item();
             for (VertexTest& t : node.predicate.any_of) {
                 t.labels.push_back(test);
             }
+            qualified = true;
+        }
+        if (qualified) {
+            node.predicate = canonical_union(node.predicate.any_of);
         }
         node.span = join(m_tokens[first].span, m_tokens[m_pos - 1].span);
         return node;
@@ -490,22 +495,27 @@ private:
             predicate.any_of.push_back(std::move(test));
             return predicate;
         }
-        // Members of one kind share a test, so [GS] is one <.[GS]> and [OB] one <[OB].>.
-        for (Member::Kind kind :
-             {Member::Kind::Event, Member::Kind::Scatter, Member::Kind::Label}) {
-            VertexTest test;
-            if (fold_members(*members, kind, test, false)) {
-                predicate.any_of.push_back(std::move(test));
-            }
-        }
+        // One spelling per set: [GS] is one <.[GS]>, [OB] one <[OB].>, labels one ['a''b'].
+        std::vector<VertexTest> tests;
         for (Member& m : *members) {
-            const bool plain =
-                m.tuple.labels.empty()
-                && ((m.tuple.scatters == kAllScatters) != (m.tuple.events == kAllEvents));
-            if (m.kind == Member::Kind::Tuple && !plain) {
-                predicate.any_of.push_back(std::move(m.tuple));
+            VertexTest test;
+            switch (m.kind) {
+                case Member::Kind::Event:
+                    test.events = event_bit(*event_from_letter(m.token.text[0]));
+                    break;
+                case Member::Kind::Scatter:
+                    test.scatters = scatter_bit(*scatter_from_letter(m.token.text[0]));
+                    break;
+                case Member::Kind::Label:
+                    test.labels.push_back(LabelTest{LabelTest::Mode::AnyOf, {m.token.text}});
+                    break;
+                case Member::Kind::Tuple:
+                    test = std::move(m.tuple);
+                    break;
             }
+            tests.push_back(std::move(test));
         }
+        predicate = canonical_union(tests);
         return predicate;
     }
 
@@ -520,23 +530,6 @@ private:
         labels.mode = negated ? LabelTest::Mode::NoneOf : LabelTest::Mode::AnyOf;
         bool any = false;
         for (const Member& m : members) {
-            // A tuple that only names events (<L.>) or only scatterings (<.D>) folds like a letter.
-            const bool plain_events = m.kind == Member::Kind::Tuple && m.tuple.labels.empty()
-                                      && m.tuple.scatters == kAllScatters
-                                      && m.tuple.events != kAllEvents;
-            const bool plain_scatters = m.kind == Member::Kind::Tuple && m.tuple.labels.empty()
-                                        && m.tuple.events == kAllEvents
-                                        && m.tuple.scatters != kAllScatters;
-            if (kind == Member::Kind::Event && plain_events) {
-                events |= m.tuple.events;
-                any = true;
-                continue;
-            }
-            if (kind == Member::Kind::Scatter && plain_scatters) {
-                scatters |= m.tuple.scatters;
-                any = true;
-                continue;
-            }
             if (m.kind != kind) {
                 continue;
             }

@@ -92,6 +92,11 @@ struct Expression {
 std::string to_explicit_string(const Node& node);
 std::string to_explicit_string(const VertexPredicate& predicate);
 
+/// The canonical form of a union of tests, as the parser builds sets: tests that only name
+/// events merge into one, then those that only name scattering types, then those that only
+/// require one of some labels; every other test follows in order. Same vertices, one spelling.
+VertexPredicate canonical_union(const std::vector<VertexTest>& members);
+
 /// Every leaf predicate of the tree, in source order.
 void collect_predicates(const Node& node, std::vector<const VertexPredicate*>& out);
 

@@ -97,12 +97,13 @@ TEST(ParserTest, SetsAndNegatedSets) {
     EXPECT_EQ(explicit_form("C[^RTL]L"), "C [^RTL] L");
     EXPECT_EQ(explicit_form("C[^RTLV]L"), "C [COB] L");
     EXPECT_EQ(explicit_form("C[^D]L"), "C <.[^D]> L");
-    EXPECT_EQ(explicit_form("C[RD]L"), "C [<R.><.D>] L");
+    EXPECT_EQ(explicit_form("C[RD]L"), "C [RD] L");
     EXPECT_EQ(explicit_form("CR['a''b']L"), "C <R.['a''b']> L");
     EXPECT_EQ(explicit_form("C.[ ^ 'a' ]L"), "C <..[^'a']> L");
     // A label set right after the camera qualifies the camera, like any postfix label.
     EXPECT_EQ(explicit_form("C['a''b']L"), "<C.['a''b']> L");
-    EXPECT_EQ(explicit_form("C[<R.><.D>'x']L"), "C [<R.><.D><..'x'>] L");
+    EXPECT_EQ(explicit_form("C[<R.><.D>'x']L"), "C [RD'x'] L");
+    EXPECT_EQ(explicit_form("C[OB'a'<RD>]L"), "C [OB'a'<RD>] L");
 }
 
 TEST(ParserTest, QuantifiersAndCounts) {
