@@ -26,8 +26,10 @@ if(LPE_CLANG_TIDY)
 endif()
 
 find_package(CLI11 CONFIG REQUIRED)
+include(DebianDeps)
 
 add_subdirectory(liblpe)
+add_subdirectory(librender)
 add_subdirectory(apps)
 
 if(LPE_BUILD_TESTS)

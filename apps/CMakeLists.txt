@@ -1,1 +1,3 @@
+add_subdirectory(common)
 add_subdirectory(lpe-comp)
+add_subdirectory(lpe-render)

@@ -1,10 +1,9 @@
 # lpe-comp: the compositor's command line.
 add_executable(lpe-comp
     main.cpp
-    report.cpp
     match_command.cpp
     check_command.cpp
     explain_command.cpp
     presets_command.cpp
 )
-target_link_libraries(lpe-comp PRIVATE lpe::lpe CLI11::CLI11 lpe_warnings)
+target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe_app_common CLI11::CLI11 lpe_warnings)

@@ -1,34 +1,15 @@
 // lpe-comp: evaluate light path expressions and check sets of AOVs. A thin front end: flags
 // in, library calls, reports out.
 #include "commands.h"
+#include "report.h"
 
 #include <iostream>
 #include <new>
 #include <string>
 
-namespace {
-
-// An argument as a shell would need it typed: single-quoted when it holds anything special.
-std::string shell_quoted(const std::string& arg) {
-    const bool plain = !arg.empty()
-                       && arg.find_first_not_of(
-                              "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                              "0123456789-_./=:,+")
-                              == std::string::npos;
-    if (plain) {
-        return arg;
-    }
-    std::string out = "'";
-    for (char c : arg) {
-        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    }
-    return out + "'";
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
     using namespace lpe::app;
+    set_program_name("lpe-comp");
     CLI::App app{"lpe-comp: light path expressions over a finished render"};
     app.set_version_flag("--version", "lpe-comp 0.1.0");
     app.require_subcommand(1);
@@ -56,11 +37,8 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         // Name the problem and echo the command line, as a usage error.
-        std::cerr << "lpe-comp: error: " << e.what() << "\n  command:";
-        for (int i = 0; i < argc; ++i) {
-            std::cerr << " " << shell_quoted(argv[i]);
-        }
-        std::cerr << "\n  note: run 'lpe-comp --help' for usage\n";
+        std::cerr << "lpe-comp: error: " << e.what() << "\n  command: " << command_line(argc, argv)
+                  << "\n  note: run 'lpe-comp --help' for usage\n";
         return kExitUsage;
     } catch (const std::bad_alloc&) {
         std::cerr << "lpe-comp: error: out of memory\n";

@@ -1,4 +1,4 @@
-// Diagnostics to stderr, AOV argument resolution and small JSON helpers for lpe-comp.
+// Diagnostics to stderr, AOV argument resolution and small JSON helpers for the lpe programs.
 #include "report.h"
 
 #include "lpe/automaton.h"
@@ -14,11 +14,25 @@
 
 namespace lpe::app {
 
+namespace {
+std::string& name_storage() {
+    static std::string name = "lpe";
+    return name;
+}
+}  // namespace
+
+void set_program_name(std::string name) {
+    name_storage() = std::move(name);
+}
+const std::string& program_name() {
+    return name_storage();
+}
+
 void print_diagnostics(std::string_view where,
                        std::string_view source,
                        const std::vector<Diagnostic>& diagnostics) {
     for (const Diagnostic& d : diagnostics) {
-        std::cerr << "lpe-comp: " << format_diagnostic(where, source, d) << "\n";
+        std::cerr << program_name() << ": " << format_diagnostic(where, source, d) << "\n";
     }
 }
 
@@ -92,8 +106,8 @@ std::optional<NamedExpression> parse_aov_argument(std::string_view argument) {
 std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-        std::cerr << "lpe-comp: error: " << path << ": cannot read: " << std::strerror(errno)
-                  << "\n";
+        std::cerr << program_name() << ": error: " << path
+                  << ": cannot read: " << std::strerror(errno) << "\n";
         return std::nullopt;
     }
     std::stringstream buffer;
@@ -187,6 +201,29 @@ std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& pat
 
 std::size_t state_limit(std::size_t option) {
     return option == 0 ? kDefaultMaxStates : option;
+}
+
+std::string command_line(int argc, char** argv) {
+    std::string out;
+    for (int i = 0; i < argc; ++i) {
+        const std::string arg = argv[i];
+        const bool plain = !arg.empty()
+                           && arg.find_first_not_of(
+                                  "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                  "0123456789-_./=:,+")
+                                  == std::string::npos;
+        out += i > 0 ? " " : "";
+        if (plain) {
+            out += arg;
+            continue;
+        }
+        out += "'";
+        for (char c : arg) {
+            out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        }
+        out += "'";
+    }
+    return out;
 }
 
 std::string json_string(std::string_view text) {

@@ -1,4 +1,4 @@
-// Printing diagnostics and resolving AOV arguments, shared by the lpe-comp subcommands.
+// Printing diagnostics and resolving AOV arguments, shared by the lpe command-line programs.
 #pragma once
 
 #include "lpe/analysis.h"
@@ -12,7 +12,11 @@
 
 namespace lpe::app {
 
-/// Prints each diagnostic to stderr as "lpe-comp: error: WHERE:1:2: kind: message", with the
+/// The name messages start with ("lpe-comp", "lpe-render").
+void set_program_name(std::string name);
+const std::string& program_name();
+
+/// Prints each diagnostic to stderr as "PROGRAM: error: WHERE:1:2: kind: message", with the
 /// source line, a caret and the notes.
 void print_diagnostics(std::string_view where,
                        std::string_view source,
@@ -30,6 +34,9 @@ std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& pat
 
 /// max_states from the options, or the library default when 0.
 std::size_t state_limit(std::size_t option);
+
+/// The command line as a shell would need it typed (arguments quoted where needed).
+std::string command_line(int argc, char** argv);
 
 /// The string with JSON escapes applied, in double quotes.
 std::string json_string(std::string_view text);

@@ -1,0 +1,258 @@
+// lpe-render: path-trace a glTF scene into a multi-layer EXR with render-time AOVs.
+#include "progress_bar.h"
+#include "report.h"
+
+#include "lpe/presets.h"
+#include "render/exr_output.h"
+#include "render/gltf_loader.h"
+#include "render/renderer.h"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <new>
+#include <string>
+
+namespace {
+
+using namespace lpe;
+using namespace lpe::app;
+
+constexpr int kExitSuccess = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void on_interrupt(int) {
+    g_cancel = true;
+}
+
+struct Options {
+    std::string scene;
+    std::string output;
+    int spp = 16;
+    std::string resolution = "256x256";
+    std::string integrator = "mis";
+    int max_depth = 8;
+    std::vector<std::string> aovs;
+    std::vector<std::string> presets;
+    int threads = 0;
+    std::uint64_t seed = 0;
+    std::string samples;
+    std::string crop;
+    std::string camera;
+    bool half = false;
+    bool variance = false;
+    bool quiet = false;
+};
+
+bool parse_pair(const std::string& text, char separator, int& a, int& b) {
+    const std::size_t at = text.find(separator);
+    if (at == std::string::npos) {
+        return false;
+    }
+    try {
+        std::size_t used_a = 0, used_b = 0;
+        a = std::stoi(text.substr(0, at), &used_a);
+        b = std::stoi(text.substr(at + 1), &used_b);
+        return used_a == at && used_b == text.size() - at - 1;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+// Flag values CLI11 cannot check alone; prints the error and returns false.
+bool resolve_settings(const Options& o, render::RenderSettings& s) {
+    auto fail = [](const std::string& message) {
+        std::cerr << "lpe-render: error: " << message << "\n";
+        return false;
+    };
+    if (!parse_pair(o.resolution, 'x', s.width, s.height) || s.width < 1 || s.height < 1
+        || s.width > 32768 || s.height > 32768) {
+        return fail("--res: expected WIDTHxHEIGHT such as 640x480, got '" + o.resolution + "'");
+    }
+    if (!render::parse_integrator(o.integrator, s.integrator)) {
+        return fail("--integrator: expected mis, bsdf or light, got '" + o.integrator + "'");
+    }
+    s.sample_begin = 0;
+    s.sample_end = o.spp;
+    if (!o.samples.empty()) {
+        if (!parse_pair(o.samples, ':', s.sample_begin, s.sample_end) || s.sample_begin < 0
+            || s.sample_end <= s.sample_begin) {
+            return fail("--samples: expected A:B with 0 <= A < B, got '" + o.samples + "'");
+        }
+    }
+    if (!o.crop.empty()) {
+        int v[4];
+        char comma[3];
+        const int read = std::sscanf(o.crop.c_str(), "%d%c%d%c%d%c%d", &v[0], &comma[0], &v[1],
+                                     &comma[1], &v[2], &comma[2], &v[3]);
+        if (read != 7 || comma[0] != ',' || comma[1] != ',' || comma[2] != ',' || v[0] < 0
+            || v[1] < 0 || v[2] > s.width || v[3] > s.height || v[2] <= v[0] || v[3] <= v[1]) {
+            return fail("--crop: expected X0,Y0,X1,Y1 inside the " + o.resolution + " frame, got '"
+                        + o.crop + "'");
+        }
+        s.crop = {v[0], v[1], v[2], v[3]};
+    }
+    s.max_depth = o.max_depth;
+    s.seed = o.seed;
+    s.threads = o.threads;
+    return true;
+}
+
+// --aov NAME=EXPR and --preset NAME, compiled; errors printed with a caret.
+bool resolve_aovs(const Options& o, std::vector<render::AovRequest>& out) {
+    std::vector<std::string> arguments = o.aovs;
+    for (const std::string& p : o.presets) {
+        if (find_preset(p) == nullptr) {
+            std::cerr << "lpe-render: error: --preset: unknown preset '" << p
+                      << "'\n  note: did you mean '" << closest_preset_names(p).front()
+                      << "'? 'lpe-comp presets' lists them all\n";
+            return false;
+        }
+        arguments.push_back(p);
+    }
+    for (const std::string& argument : arguments) {
+        std::optional<NamedExpression> aov = parse_aov_argument(argument);
+        if (!aov) {
+            return false;
+        }
+        for (const render::AovRequest& earlier : out) {
+            if (earlier.name == aov->name) {
+                std::cerr << "lpe-render: error: --aov: the name '" << aov->name
+                          << "' is used twice\n";
+                return false;
+            }
+        }
+        const std::string source = aov->expression.source;
+        Expected<CompiledExpression> compiled =
+            CompiledExpression::compile(std::move(aov->expression));
+        if (!compiled) {
+            print_diagnostics("--aov " + aov->name, source, compiled.errors());
+            return false;
+        }
+        out.push_back({aov->name, std::move(compiled).value()});
+    }
+    return true;
+}
+
+int run(const Options& o) {
+    render::RenderSettings settings;
+    std::vector<render::AovRequest> aovs;
+    if (!resolve_settings(o, settings) || !resolve_aovs(o, aovs)) {
+        return kExitUsage;
+    }
+    Expected<render::Scene> scene = render::load_gltf(o.scene, {o.camera});
+    for (const Diagnostic& d : scene.warnings()) {
+        std::cerr << "lpe-render: warning: " << d.message << "\n";
+    }
+    if (!scene) {
+        for (const Diagnostic& d : scene.errors()) {
+            std::cerr << "lpe-render: error: " << d.message << "\n";
+            for (const std::string& note : d.notes) {
+                std::cerr << "  note: " << note << "\n";
+            }
+        }
+        return kExitUsage;
+    }
+
+    ProgressBar bar(o.quiet);
+    render::Progress progress;
+    progress.report = [&](std::int64_t done, std::int64_t total) { bar.update(done, total); };
+    progress.cancel = &g_cancel;
+    std::signal(SIGINT, on_interrupt);
+    Expected<render::RenderedFrame> frame = render::render(*scene, settings, aovs, progress);
+    std::signal(SIGINT, SIG_DFL);
+    if (!frame) {
+        print_diagnostics("", "", frame.errors());
+        return kExitFailure;
+    }
+    const render::Crop& w = frame->window;
+    bar.finish(std::int64_t(w.x1 - w.x0) * (w.y1 - w.y0) * frame->samples);
+    for (const std::string& warning : frame->warnings) {
+        std::cerr << "lpe-render: warning: " << warning << "\n";
+    }
+    if (frame->invalid > 0) {
+        std::cerr << "lpe-render: warning: " << frame->invalid
+                  << " NaN or infinite contributions were dropped\n";
+    }
+
+    render::ExrOptions exr;
+    exr.half = o.half;
+    exr.variance = o.variance;
+    exr.attributes = {{"lpe:scene", o.scene},
+                      {"lpe:integrator", render::integrator_name(settings.integrator)},
+                      {"lpe:max_depth", std::to_string(settings.max_depth)},
+                      {"lpe:sample_range", std::to_string(settings.sample_begin) + ":"
+                                               + std::to_string(settings.sample_end)},
+                      {"lpe:seed", std::to_string(settings.seed)},
+                      {"Software", "lpe-render 0.1.0"}};
+    const std::vector<Diagnostic> errors = render::write_exr(*frame, o.output, exr);
+    if (!errors.empty()) {
+        for (const Diagnostic& d : errors) {
+            std::cerr << "lpe-render: error: " << d.message << "\n";
+        }
+        return kExitFailure;
+    }
+    if (frame->partial) {
+        std::cerr << "lpe-render: interrupted: wrote the finished tiles to " << o.output
+                  << " (marked partial)\n";
+        return kExitFailure;
+    }
+    if (!o.quiet) {
+        std::cerr << "lpe-render: wrote " << o.output << "\n";
+    }
+    return kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    set_program_name("lpe-render");
+    CLI::App app{"lpe-render: path-trace a glTF scene into a multi-layer EXR with light path AOVs"};
+    app.set_version_flag("--version", "lpe-render 0.1.0");
+    Options o;
+    app.add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app.add_option("-o,--output", o.output, "Output EXR")->required();
+    app.add_option("--spp", o.spp, "Samples per pixel")
+        ->check(CLI::Range(1, 1 << 20))
+        ->capture_default_str();
+    app.add_option("--res", o.resolution, "Resolution WIDTHxHEIGHT")->capture_default_str();
+    app.add_option("--integrator", o.integrator, "mis, bsdf or light")->capture_default_str();
+    app.add_option("--max-depth", o.max_depth, "Most scattering vertices on a path")
+        ->check(CLI::Range(0, 256))
+        ->capture_default_str();
+    app.add_option("--aov", o.aovs, "Render-time AOV NAME=EXPR (repeatable)");
+    app.add_option("--preset", o.presets, "Render-time AOV from a preset name (repeatable)");
+    app.add_option("--threads", o.threads, "Threads (0 = all cores)")->check(CLI::Range(0, 4096));
+    app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
+    app.add_option("--samples", o.samples, "Render only sample indices A to B-1 (A:B)");
+    app.add_option("--crop", o.crop, "Render only the window X0,Y0,X1,Y1");
+    app.add_option("--camera", o.camera, "Camera node or camera name (default: the first)");
+    app.add_flag("--half", o.half, "Write half-float channels");
+    app.add_flag("--variance", o.variance, "Add variance.R/G/B: the variance of each pixel's mean");
+    app.add_flag("-q,--quiet", o.quiet, "No progress output");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "lpe-render: error: " << e.what()
+                  << "\n  command: " << command_line(argc, argv)
+                  << "\n  note: run 'lpe-render --help' for usage\n";
+        return kExitUsage;
+    }
+    try {
+        return run(o);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "lpe-render: error: out of memory\n";
+        return kExitFailure;
+    }
+}

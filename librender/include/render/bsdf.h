@@ -1,0 +1,102 @@
+// The layered surface model, split into lobes. Each lobe is one light path event: diffuse
+// reflection R:D, specular reflection R:G/R:S (dielectric and metal), transmission T:G/T:S,
+// diffuse transmission T:D, coat R:G/R:S with lobe label coat, sheen R:G with lobe label sheen.
+//
+// Layering follows glTF's material model with albedo scaling: what a top layer (coat, then
+// sheen, then the dielectric specular) reflects at the outgoing angle is taken from what the
+// layers below receive, using each top lobe's directional albedo, tabulated per material by
+// quadrature. Energy is therefore never created; rough lobes lose some (single scattering).
+//
+// All directions are in the local shading frame, z = the normal on the side of wo (wo.z > 0).
+#pragma once
+
+#include "lpe/alphabet.h"
+#include "render/math.h"
+#include "render/scene.h"
+
+#include <array>
+#include <cstdint>
+
+namespace lpe::render {
+
+enum class LobeKind : std::uint8_t {
+    Diffuse,
+    Specular,
+    Transmission,
+    DiffuseTransmission,
+    Coat,
+    Sheen,
+};
+constexpr int kLobeCount = 6;
+
+/// The event, scattering type and lobe label a lobe of `material` records.
+Vertex lobe_vertex(LobeKind lobe, const Material& material);
+/// Whether the lobe of `material` is a delta distribution (roughness exactly 0).
+bool lobe_is_delta(LobeKind lobe, const Material& material);
+
+/// Directional albedo of the top layers of one material over cos(theta_o), for albedo scaling.
+struct AlbedoTables {
+    static constexpr int kSize = 32;
+    std::array<float, kSize> coat{};
+    std::array<float, kSize> sheen{};
+    std::array<float, kSize> specular_outside{};  ///< dielectric specular seen from outside
+    std::array<float, kSize> specular_inside{};   ///< ... from inside a solid (eta inverted)
+
+    /// Tabulates the tables for `material` (deterministic quadrature).
+    static AlbedoTables compute(const Material& material);
+    static float lookup(const std::array<float, kSize>& table, float cos_o);
+};
+
+/// One lobe's sample: the direction, f * |cos| / pdf, and the pdf (0 for a failed sample).
+struct LobeSample {
+    Vec3 wi;
+    Rgb weight;
+    float pdf = 0;
+};
+
+/// The BSDF at one shading point.
+class SurfaceBsdf {
+public:
+    /// `base_color` already includes the texture; `entering` is whether wo is on the
+    /// geometric front side (it selects eta for solids).
+    SurfaceBsdf(const Material& material,
+                const AlbedoTables& tables,
+                Rgb base_color,
+                Vec3 wo,
+                bool entering);
+
+    /// Probability of choosing each lobe when sampling (0 for absent lobes); sums to 1 unless
+    /// the surface is black.
+    float lobe_probability(LobeKind lobe) const { return m_probability[int(lobe)]; }
+    bool is_delta(LobeKind lobe) const { return m_delta[int(lobe)]; }
+    /// Chooses a lobe from u; false when the surface reflects nothing.
+    bool choose_lobe(float u, LobeKind& lobe) const;
+
+    /// f of one lobe (no cosine); 0 for delta lobes.
+    Rgb eval(LobeKind lobe, Vec3 wi) const;
+    /// Solid-angle density of sampling wi from this lobe (not including lobe_probability).
+    float pdf(LobeKind lobe, Vec3 wi) const;
+    /// Samples one lobe. For delta lobes pdf is 1 and weight the reflectance.
+    LobeSample sample(LobeKind lobe, float u1, float u2) const;
+
+private:
+    Rgb eval_specular(Vec3 wi) const;
+    Rgb eval_transmission(Vec3 wi) const;
+    Rgb eval_coat(Vec3 wi) const;
+    Rgb eval_sheen(Vec3 wi) const;
+    Rgb specular_fresnel(float cos_h) const;
+    float dielectric_fresnel(float cos_h) const;
+
+    const Material& m_material;
+    Rgb m_base;
+    Vec3 m_wo;
+    float m_eta;    ///< relative index across the surface from wo's side (1 for thin walls)
+    float m_alpha;  ///< base roughness squared
+    float m_scale_below_coat;      ///< 1 - clearcoat * E_coat(cos_o)
+    float m_scale_below_sheen;     ///< the above times 1 - max(sheen) * E_sheen(cos_o)
+    float m_scale_below_specular;  ///< 1 - E_specular(cos_o), for the diffuse lobes
+    std::array<float, kLobeCount> m_probability{};
+    std::array<bool, kLobeCount> m_delta{};
+};
+
+}  // namespace lpe::render

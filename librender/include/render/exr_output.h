@@ -1,0 +1,25 @@
+// Writing a rendered frame as one multi-layer OpenEXR file, Nuke-style: the beauty as R G B A,
+// each AOV as NAME.R NAME.G NAME.B, scene-linear Rec.709, settings and expressions in the header.
+#pragma once
+
+#include "lpe/diagnostic.h"
+#include "render/renderer.h"
+
+#include <string>
+#include <vector>
+
+namespace lpe::render {
+
+struct ExrOptions {
+    bool half = false;      ///< half-float channels instead of float
+    bool variance = false;  ///< add variance.R/G/B: the variance of each pixel's mean
+    std::vector<std::pair<std::string, std::string>> attributes;  ///< extra string metadata
+};
+
+/// Writes to a temporary file beside `path` and renames it, so a failure leaves no partial file
+/// and an earlier output intact. Returns the errors (empty on success).
+std::vector<Diagnostic> write_exr(const RenderedFrame& frame,
+                                  const std::string& path,
+                                  const ExrOptions& options);
+
+}  // namespace lpe::render

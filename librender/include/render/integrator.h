@@ -1,0 +1,60 @@
+// The path tracer: one camera sample at a time, every contribution recorded with its path
+// signature into the beauty and the render-time AOVs whose automata accept it.
+#pragma once
+
+#include "lpe/automaton.h"
+#include "render/bsdf.h"
+#include "render/events.h"
+#include "render/lights.h"
+#include "render/ray_tracer.h"
+#include "render/rng.h"
+#include "render/scene.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lpe::render {
+
+enum class IntegratorKind {
+    Mis,    ///< next-event estimation and BSDF sampling, power-heuristic MIS
+    Bsdf,   ///< BSDF sampling only: delta lights are never found
+    Light,  ///< light sampling only: singular chains and non-light emitters are never found
+};
+
+/// Parses "mis", "bsdf", "light".
+bool parse_integrator(const std::string& name, IntegratorKind& out);
+const char* integrator_name(IntegratorKind kind);
+
+/// A render-time AOV: an expression bound to the scene's vertex kinds.
+struct BoundAov {
+    std::string name;
+    std::string expression;
+    KindDfa dfa;
+};
+
+/// What one camera sample produced for one pixel.
+struct SampleResult {
+    Rgb beauty;
+    float alpha = 0;            ///< 1 when the camera ray hit geometry
+    std::vector<Rgb> aovs;      ///< one per BoundAov
+    std::uint32_t invalid = 0;  ///< NaN or infinite contributions dropped
+};
+
+/// Everything a sample needs, shared read-only by all threads.
+struct RenderContext {
+    const Scene* scene = nullptr;
+    const RayTracer* tracer = nullptr;
+    const EventTable* events = nullptr;
+    const LightSampler* lights = nullptr;
+    const std::vector<AlbedoTables>* albedo = nullptr;  ///< one per material
+    const std::vector<BoundAov>* aovs = nullptr;
+    IntegratorKind integrator = IntegratorKind::Mis;
+    int max_depth = 8;  ///< most scattering vertices in a path
+    int width = 0, height = 0;
+};
+
+/// Traces sample `sample` of pixel (x, y) with its own random stream.
+void trace_sample(const RenderContext& context, int x, int y, Rng& rng, SampleResult& result);
+
+}  // namespace lpe::render

@@ -1,0 +1,68 @@
+// Rendering a frame: tiles over oneTBB, each pixel's samples in order from its own random
+// streams, so the image is the same for any thread count and tile order.
+#pragma once
+
+#include "lpe/automaton.h"
+#include "lpe/diagnostic.h"
+#include "render/integrator.h"
+#include "render/scene.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace lpe::render {
+
+struct Crop {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel window [x0, x1) x [y0, y1); empty = whole
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+struct RenderSettings {
+    int width = 256, height = 256;
+    int sample_begin = 0, sample_end = 16;  ///< sample indices [begin, end)
+    int max_depth = 8;
+    std::uint64_t seed = 0;
+    IntegratorKind integrator = IntegratorKind::Mis;
+    int threads = 0;  ///< 0 = all cores
+    Crop crop;
+};
+
+/// A render-time AOV to evaluate while rendering.
+struct AovRequest {
+    std::string name;
+    CompiledExpression expression;
+};
+
+/// Progress of a render, reported from worker threads (rate-limited by the caller).
+struct Progress {
+    std::function<void(std::int64_t done, std::int64_t total)> report;  ///< pixel-samples
+    const std::atomic<bool>* cancel = nullptr;  ///< set to stop at the next tile
+};
+
+/// The accumulated frame. Sums over the rendered samples; divide by `samples` for the mean.
+struct RenderedFrame {
+    int width = 0, height = 0;
+    Crop window;                      ///< the pixels actually rendered
+    int samples = 0;                  ///< per pixel
+    bool partial = false;             ///< cancelled before every tile finished
+    std::vector<Rgb> beauty;          ///< sums, width * height
+    std::vector<Rgb> beauty_squares;  ///< sums of squares, for the variance of the mean
+    std::vector<float> alpha;         ///< sums
+    std::vector<std::uint8_t> done;   ///< per pixel: rendered
+    std::vector<std::string> aov_names, aov_expressions;
+    std::vector<std::vector<Rgb>> aovs;  ///< sums, one image per AOV
+    std::uint64_t invalid = 0;           ///< NaN or infinite contributions dropped
+    std::vector<std::string> warnings;   ///< e.g. AOVs matching nothing this scene can produce
+};
+
+/// Renders `scene`. Errors come from Embree; AOVs that cannot match any path of this scene
+/// become warnings in the frame.
+Expected<RenderedFrame> render(const Scene& scene,
+                               const RenderSettings& settings,
+                               const std::vector<AovRequest>& aovs,
+                               const Progress& progress);
+
+}  // namespace lpe::render

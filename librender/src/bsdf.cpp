@@ -1,0 +1,422 @@
+// The lobes of the layered surface: evaluation, densities, sampling, and the albedo tables
+// that keep the layering energy-conserving.
+#include "render/bsdf.h"
+
+#include "render/microfacet.h"
+#include "render/sampling.h"
+
+namespace lpe::render {
+
+namespace {
+
+constexpr float kCoatIor = 1.5f;
+
+float max_component(Rgb c) {
+    return c.max_component();
+}
+
+// Charlie sheen distribution (Estevez and Kulla 2017) with Ashikhmin's visibility term.
+float sheen_d(float alpha, float cos_h) {
+    const float inv = 1 / alpha;
+    const float sin2 = std::max(0.0f, 1 - cos_h * cos_h);
+    return (2 + inv) * std::pow(sin2, inv / 2) / (2 * kPi);
+}
+
+float sheen_v(float cos_o, float cos_i) {
+    return 1 / (4 * (cos_i + cos_o - cos_i * cos_o));
+}
+
+float sheen_alpha(const Material& m) {
+    return std::max(m.sheen_roughness * m.sheen_roughness, 1e-3f);
+}
+
+// Directional albedo of a GGX reflection lobe with a scalar Fresnel, by stratified sampling
+// of visible normals.
+template <typename FresnelFn>
+float ggx_albedo(float alpha, float cos_o, FresnelFn fresnel) {
+    constexpr int kStrata = 24;
+    const Ggx ggx(alpha);
+    const Vec3 wo{std::sqrt(std::max(0.0f, 1 - cos_o * cos_o)), 0, cos_o};
+    double sum = 0;
+    for (int i = 0; i < kStrata; ++i) {
+        for (int j = 0; j < kStrata; ++j) {
+            const Vec3 h =
+                ggx.sample_visible(wo, (float(i) + 0.5f) / kStrata, (float(j) + 0.5f) / kStrata);
+            const Vec3 wi = reflect(wo, h);
+            if (wi.z <= 0) {
+                continue;
+            }
+            // f cos / pdf for visible-normal sampling reduces to F G2 / G1(wo).
+            sum += fresnel(dot(wo, h)) * ggx.g(wo, wi) / ggx.g1(wo);
+        }
+    }
+    return float(sum / (kStrata * kStrata));
+}
+
+float sheen_albedo(float alpha, float cos_o) {
+    constexpr int kStrata = 24;
+    const Vec3 wo{std::sqrt(std::max(0.0f, 1 - cos_o * cos_o)), 0, cos_o};
+    double sum = 0;
+    for (int i = 0; i < kStrata; ++i) {
+        for (int j = 0; j < kStrata; ++j) {
+            const Vec3 wi =
+                sample_cosine_hemisphere((float(i) + 0.5f) / kStrata, (float(j) + 0.5f) / kStrata);
+            if (wi.z <= 0) {
+                continue;
+            }
+            const Vec3 h = normalize(wo + wi);
+            // f cos / (cos / pi) = f pi
+            sum += sheen_d(alpha, h.z) * sheen_v(cos_o, wi.z) * kPi;
+        }
+    }
+    return float(std::min(1.0, sum / (kStrata * kStrata)));
+}
+
+float dielectric_specular_scalar(const Material& m, float cos_h, float eta) {
+    return m.specular * max_component(m.specular_color) * fresnel_dielectric(cos_h, eta);
+}
+
+}  // namespace
+
+Vertex lobe_vertex(LobeKind lobe, const Material& material) {
+    Vertex v;
+    switch (lobe) {
+        case LobeKind::Diffuse:
+            v.event = EventType::Reflection, v.scatter = Scatter::Diffuse;
+            break;
+        case LobeKind::Specular:
+            v.event = EventType::Reflection;
+            v.scatter = material.roughness == 0 ? Scatter::Singular : Scatter::Glossy;
+            break;
+        case LobeKind::Transmission:
+            v.event = EventType::Transmission;
+            v.scatter = material.roughness == 0 ? Scatter::Singular : Scatter::Glossy;
+            break;
+        case LobeKind::DiffuseTransmission:
+            v.event = EventType::Transmission, v.scatter = Scatter::Diffuse;
+            break;
+        case LobeKind::Coat:
+            v.event = EventType::Reflection;
+            v.scatter = material.clearcoat_roughness == 0 ? Scatter::Singular : Scatter::Glossy;
+            v.lobe = Lobe::Coat;
+            break;
+        case LobeKind::Sheen:
+            v.event = EventType::Reflection, v.scatter = Scatter::Glossy, v.lobe = Lobe::Sheen;
+            break;
+    }
+    v.material_label = material.label;
+    return v;
+}
+
+bool lobe_is_delta(LobeKind lobe, const Material& material) {
+    return lobe_vertex(lobe, material).scatter == Scatter::Singular;
+}
+
+AlbedoTables AlbedoTables::compute(const Material& m) {
+    AlbedoTables t;
+    const float coat_alpha = m.clearcoat_roughness * m.clearcoat_roughness;
+    const float alpha = m.roughness * m.roughness;
+    for (int i = 0; i < kSize; ++i) {
+        const float cos_o = (float(i) + 0.5f) / kSize;
+        auto coat_f = [](float c) { return fresnel_dielectric(c, kCoatIor); };
+        t.coat[i] =
+            m.clearcoat_roughness == 0 ? coat_f(cos_o) : ggx_albedo(coat_alpha, cos_o, coat_f);
+        t.sheen[i] = max_component(m.sheen_color) > 0 ? sheen_albedo(sheen_alpha(m), cos_o) : 0.0f;
+        for (int side = 0; side < 2; ++side) {
+            const float eta = side == 0 ? m.ior : 1 / m.ior;
+            auto spec_f = [&](float c) { return dielectric_specular_scalar(m, c, eta); };
+            const float e = m.roughness == 0 ? spec_f(cos_o) : ggx_albedo(alpha, cos_o, spec_f);
+            (side == 0 ? t.specular_outside : t.specular_inside)[i] = std::min(1.0f, e);
+        }
+    }
+    return t;
+}
+
+float AlbedoTables::lookup(const std::array<float, kSize>& table, float cos_o) {
+    const float x = std::clamp(cos_o, 0.0f, 1.0f) * kSize - 0.5f;
+    const int i = std::clamp(int(std::floor(x)), 0, kSize - 1);
+    const int j = std::min(i + 1, kSize - 1);
+    const float f = std::clamp(x - float(i), 0.0f, 1.0f);
+    return table[i] * (1 - f) + table[j] * f;
+}
+
+SurfaceBsdf::SurfaceBsdf(
+    const Material& material, const AlbedoTables& tables, Rgb base_color, Vec3 wo, bool entering)
+    : m_material(material),
+      m_base(base_color),
+      m_wo(Vec3{wo.x, wo.y, std::max(wo.z, 1e-6f)}),
+      m_eta(material.thin_walled ? 1.0f : (entering ? material.ior : 1 / material.ior)),
+      m_alpha(material.roughness * material.roughness) {
+    const Material& m = material;
+    const float cos_o = m_wo.z;
+    const float coat = std::clamp(m.clearcoat, 0.0f, 1.0f);
+    const float e_coat = AlbedoTables::lookup(tables.coat, cos_o);
+    m_scale_below_coat = 1 - coat * e_coat;
+    const float e_sheen = AlbedoTables::lookup(tables.sheen, cos_o) * max_component(m.sheen_color);
+    m_scale_below_sheen = m_scale_below_coat * (1 - std::min(1.0f, e_sheen));
+    const bool from_inside = !m.thin_walled && !entering;
+    const float e_spec =
+        AlbedoTables::lookup(from_inside ? tables.specular_inside : tables.specular_outside, cos_o);
+    m_scale_below_specular = 1 - e_spec;
+
+    const float metal = std::clamp(m.metallic, 0.0f, 1.0f);
+    const float transmission = std::clamp(m.transmission, 0.0f, 1.0f);
+    const float dt = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
+    const float dielectric = m_scale_below_sheen * (1 - metal);
+    const float fresnel_t = 1 - dielectric_specular_scalar(m, cos_o, m.thin_walled ? m.ior : m_eta);
+
+    std::array<float, kLobeCount> w{};
+    w[int(LobeKind::Coat)] = coat * e_coat;
+    w[int(LobeKind::Sheen)] = m_scale_below_coat * e_sheen;
+    w[int(LobeKind::Specular)] =
+        m_scale_below_sheen * metal * fresnel_schlick(m_base, cos_o).average()
+        + dielectric * e_spec;
+    w[int(LobeKind::Transmission)] = dielectric * transmission * m_base.average() * fresnel_t;
+    const float diffuse_part = dielectric * (1 - transmission) * m_scale_below_specular;
+    w[int(LobeKind::Diffuse)] = diffuse_part * (1 - dt) * m_base.average();
+    w[int(LobeKind::DiffuseTransmission)] =
+        diffuse_part * dt * m.diffuse_transmission_color.average();
+
+    float total = 0;
+    for (float x : w) {
+        total += std::max(0.0f, x);
+    }
+    for (int k = 0; k < kLobeCount; ++k) {
+        m_probability[k] = total > 0 ? std::max(0.0f, w[k]) / total : 0.0f;
+        m_delta[k] = lobe_is_delta(LobeKind(k), m);
+    }
+}
+
+bool SurfaceBsdf::choose_lobe(float u, LobeKind& lobe) const {
+    float running = 0;
+    int last = -1;
+    for (int k = 0; k < kLobeCount; ++k) {
+        if (m_probability[k] <= 0) {
+            continue;
+        }
+        last = k;
+        running += m_probability[k];
+        if (u < running) {
+            lobe = LobeKind(k);
+            return true;
+        }
+    }
+    if (last < 0) {
+        return false;
+    }
+    lobe = LobeKind(last);  // u within rounding of 1
+    return true;
+}
+
+Rgb SurfaceBsdf::specular_fresnel(float cos_h) const {
+    const Material& m = m_material;
+    const float metal = std::clamp(m.metallic, 0.0f, 1.0f);
+    const float eta = m.thin_walled ? m.ior : m_eta;
+    const Rgb dielectric = m.specular_color * (m.specular * fresnel_dielectric(cos_h, eta));
+    return fresnel_schlick(m_base, cos_h) * metal + dielectric * (1 - metal);
+}
+
+float SurfaceBsdf::dielectric_fresnel(float cos_h) const {
+    return dielectric_specular_scalar(m_material, cos_h,
+                                      m_material.thin_walled ? m_material.ior : m_eta);
+}
+
+Rgb SurfaceBsdf::eval_specular(Vec3 wi) const {
+    if (wi.z <= 0) {
+        return {};
+    }
+    const Ggx ggx(m_alpha);
+    const Vec3 h = normalize(m_wo + wi);
+    const float f = ggx.d(h) * ggx.g(m_wo, wi) / (4 * m_wo.z * wi.z);
+    return specular_fresnel(dot(m_wo, h)) * (f * m_scale_below_sheen);
+}
+
+Rgb SurfaceBsdf::eval_coat(Vec3 wi) const {
+    if (wi.z <= 0) {
+        return {};
+    }
+    const Material& m = m_material;
+    const Ggx ggx(m.clearcoat_roughness * m.clearcoat_roughness);
+    const Vec3 h = normalize(m_wo + wi);
+    const float f = ggx.d(h) * ggx.g(m_wo, wi) / (4 * m_wo.z * wi.z);
+    return Rgb(m.clearcoat * fresnel_dielectric(dot(m_wo, h), kCoatIor) * f);
+}
+
+Rgb SurfaceBsdf::eval_sheen(Vec3 wi) const {
+    if (wi.z <= 0) {
+        return {};
+    }
+    const Vec3 h = normalize(m_wo + wi);
+    const float f = sheen_d(sheen_alpha(m_material), h.z) * sheen_v(m_wo.z, wi.z);
+    return m_material.sheen_color * (f * m_scale_below_coat);
+}
+
+Rgb SurfaceBsdf::eval_transmission(Vec3 wi) const {
+    if (wi.z >= 0) {
+        return {};
+    }
+    const Material& m = m_material;
+    const float scale = m_scale_below_sheen * (1 - std::clamp(m.metallic, 0.0f, 1.0f))
+                        * std::clamp(m.transmission, 0.0f, 1.0f);
+    const Ggx ggx(m_alpha);
+    if (m.thin_walled) {
+        // A thin wall: the reflected direction mirrored through the surface plane.
+        const Vec3 r{wi.x, wi.y, -wi.z};
+        const Vec3 h = normalize(m_wo + r);
+        const float f = ggx.d(h) * ggx.g(m_wo, r) / (4 * m_wo.z * r.z);
+        return m_base * (scale * (1 - dielectric_fresnel(dot(m_wo, h))) * f);
+    }
+    // Walter et al. 2007, with the generalised half vector.
+    Vec3 h = normalize(wi * m_eta + m_wo);
+    if (h.z < 0) {
+        h = -h;
+    }
+    const float cos_ih = dot(wi, h), cos_oh = dot(m_wo, h);
+    if (cos_ih * wi.z <= 0 || cos_oh <= 0) {
+        return {};
+    }
+    const float denom = cos_ih + cos_oh / m_eta;
+    const float f = ggx.d(h) * (1 - dielectric_fresnel(cos_oh)) * ggx.g(m_wo, wi)
+                    * std::abs(cos_ih * cos_oh / (wi.z * m_wo.z * denom * denom));
+    // Radiance is compressed by eta^2 across the interface.
+    return m_base * (scale * f / (m_eta * m_eta));
+}
+
+Rgb SurfaceBsdf::eval(LobeKind lobe, Vec3 wi) const {
+    if (m_probability[int(lobe)] <= 0 || m_delta[int(lobe)]) {
+        return {};
+    }
+    const Material& m = m_material;
+    const float dielectric = m_scale_below_sheen * (1 - std::clamp(m.metallic, 0.0f, 1.0f));
+    const float diffuse_part =
+        dielectric * (1 - std::clamp(m.transmission, 0.0f, 1.0f)) * m_scale_below_specular;
+    const float dt = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
+    switch (lobe) {
+        case LobeKind::Diffuse:
+            return wi.z > 0 ? m_base * (diffuse_part * (1 - dt) * kInvPi) : Rgb{};
+        case LobeKind::DiffuseTransmission:
+            return wi.z < 0 ? m.diffuse_transmission_color * (diffuse_part * dt * kInvPi) : Rgb{};
+        case LobeKind::Specular:
+            return eval_specular(wi);
+        case LobeKind::Transmission:
+            return eval_transmission(wi);
+        case LobeKind::Coat:
+            return eval_coat(wi);
+        case LobeKind::Sheen:
+            return eval_sheen(wi);
+    }
+    return {};
+}
+
+float SurfaceBsdf::pdf(LobeKind lobe, Vec3 wi) const {
+    if (m_probability[int(lobe)] <= 0 || m_delta[int(lobe)]) {
+        return 0;
+    }
+    switch (lobe) {
+        case LobeKind::Diffuse:
+        case LobeKind::Sheen:
+            return wi.z > 0 ? wi.z * kInvPi : 0.0f;
+        case LobeKind::DiffuseTransmission:
+            return wi.z < 0 ? -wi.z * kInvPi : 0.0f;
+        case LobeKind::Specular:
+        case LobeKind::Coat: {
+            if (wi.z <= 0) {
+                return 0;
+            }
+            const float alpha = lobe == LobeKind::Coat ? m_material.clearcoat_roughness
+                                                             * m_material.clearcoat_roughness
+                                                       : m_alpha;
+            const Ggx ggx(alpha);
+            const Vec3 h = normalize(m_wo + wi);
+            return ggx.pdf_visible(m_wo, h) / (4 * dot(m_wo, h));
+        }
+        case LobeKind::Transmission: {
+            if (wi.z >= 0) {
+                return 0;
+            }
+            const Ggx ggx(m_alpha);
+            if (m_material.thin_walled) {
+                const Vec3 r{wi.x, wi.y, -wi.z};
+                const Vec3 h = normalize(m_wo + r);
+                return ggx.pdf_visible(m_wo, h) / (4 * dot(m_wo, h));
+            }
+            Vec3 h = normalize(wi * m_eta + m_wo);
+            if (h.z < 0) {
+                h = -h;
+            }
+            const float cos_ih = dot(wi, h), cos_oh = dot(m_wo, h);
+            if (cos_ih * wi.z <= 0 || cos_oh <= 0) {
+                return 0;
+            }
+            const float denom = cos_ih + cos_oh / m_eta;
+            return ggx.pdf_visible(m_wo, h) * std::abs(cos_ih) / (denom * denom);
+        }
+    }
+    return 0;
+}
+
+LobeSample SurfaceBsdf::sample(LobeKind lobe, float u1, float u2) const {
+    LobeSample s;
+    const Material& m = m_material;
+    if (m_delta[int(lobe)]) {
+        // Singular lobes: one direction, the weight is the reflectance or transmittance.
+        s.pdf = 1;
+        if (lobe == LobeKind::Specular) {
+            s.wi = {-m_wo.x, -m_wo.y, m_wo.z};
+            s.weight = specular_fresnel(m_wo.z) * m_scale_below_sheen;
+        } else if (lobe == LobeKind::Coat) {
+            s.wi = {-m_wo.x, -m_wo.y, m_wo.z};
+            s.weight = Rgb(m.clearcoat * fresnel_dielectric(m_wo.z, kCoatIor));
+        } else {
+            const float scale = m_scale_below_sheen * (1 - std::clamp(m.metallic, 0.0f, 1.0f))
+                                * std::clamp(m.transmission, 0.0f, 1.0f);
+            const float t = 1 - dielectric_fresnel(m_wo.z);
+            if (m.thin_walled) {
+                s.wi = -m_wo;
+                s.weight = m_base * (scale * t);
+            } else if (refract(m_wo, Vec3{0, 0, 1}, m_eta, s.wi)) {
+                s.weight = m_base * (scale * t / (m_eta * m_eta));
+            } else {
+                s.pdf = 0;  // total internal reflection: the specular lobe carries it all
+            }
+        }
+        return s;
+    }
+    switch (lobe) {
+        case LobeKind::Diffuse:
+        case LobeKind::Sheen:
+            s.wi = sample_cosine_hemisphere(u1, u2);
+            break;
+        case LobeKind::DiffuseTransmission: {
+            const Vec3 w = sample_cosine_hemisphere(u1, u2);
+            s.wi = {w.x, w.y, -w.z};
+            break;
+        }
+        case LobeKind::Specular:
+        case LobeKind::Coat: {
+            const float alpha =
+                lobe == LobeKind::Coat ? m.clearcoat_roughness * m.clearcoat_roughness : m_alpha;
+            s.wi = reflect(m_wo, Ggx(alpha).sample_visible(m_wo, u1, u2));
+            break;
+        }
+        case LobeKind::Transmission: {
+            const Vec3 h = Ggx(m_alpha).sample_visible(m_wo, u1, u2);
+            if (m.thin_walled) {
+                const Vec3 r = reflect(m_wo, h);
+                s.wi = {r.x, r.y, -r.z};
+            } else if (!refract(m_wo, h, m_eta, s.wi)) {
+                return s;
+            }
+            break;
+        }
+    }
+    s.pdf = pdf(lobe, s.wi);
+    if (s.pdf <= 0) {
+        s.pdf = 0;
+        return s;
+    }
+    s.weight = eval(lobe, s.wi) * (std::abs(s.wi.z) / s.pdf);
+    return s;
+}
+
+}  // namespace lpe::render

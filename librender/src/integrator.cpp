@@ -1,0 +1,332 @@
+// The path loop. Each step has a heading; every contribution is one path signature: the
+// camera, the lobes sampled so far, and the emitter (a light sample at vertex k ends in the
+// light's vertex; a BSDF ray that reaches an emitter ends in that emitter's vertex).
+#include "render/integrator.h"
+
+#include "render/microfacet.h"
+
+#include <limits>
+
+namespace lpe::render {
+
+bool parse_integrator(const std::string& name, IntegratorKind& out) {
+    if (name == "mis") {
+        out = IntegratorKind::Mis;
+    } else if (name == "bsdf") {
+        out = IntegratorKind::Bsdf;
+    } else if (name == "light") {
+        out = IntegratorKind::Light;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+const char* integrator_name(IntegratorKind kind) {
+    switch (kind) {
+        case IntegratorKind::Mis:
+            return "mis";
+        case IntegratorKind::Bsdf:
+            return "bsdf";
+        case IntegratorKind::Light:
+            return "light";
+    }
+    return "?";
+}
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+float power_heuristic(float a, float b) {
+    const float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
+}
+
+// Everything that survives one iteration of the path loop.
+struct PathState {
+    Rgb throughput{1.0f};
+    int scattering_vertices = 0;      ///< R/T vertices on the path so far
+    bool previous_delta = true;       ///< the last vertex was the camera or a singular lobe
+    float previous_pdf = 0;           ///< lobe choice times lobe density of the last bounce
+    Vec3 previous_point;              ///< where the last bounce happened
+    int medium = -1;                  ///< material whose solid interior the ray is in
+    std::vector<KindDfa::State> aov;  ///< each AOV's automaton after the path's vertices
+};
+
+// The surface at a hit, in world space.
+struct SurfacePoint {
+    Vec3 p;
+    Vec3 ng;  ///< unit geometric normal, on the front (counter-clockwise) side
+    Vec3 ns;  ///< unit shading normal, same side as ng
+    float u = 0, v = 0;
+};
+
+SurfacePoint surface_at(const Scene& scene, const Hit& hit) {
+    const Mesh& mesh = scene.meshes[hit.mesh];
+    const std::uint32_t i0 = mesh.indices[3 * hit.triangle],
+                        i1 = mesh.indices[3 * hit.triangle + 1],
+                        i2 = mesh.indices[3 * hit.triangle + 2];
+    const float b0 = 1 - hit.b1 - hit.b2;
+    SurfacePoint s;
+    const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
+    s.p = p0 * b0 + p1 * hit.b1 + p2 * hit.b2;
+    s.ng = normalize(cross(p1 - p0, p2 - p0));
+    s.ns = s.ng;
+    if (!mesh.normals.empty()) {
+        const Vec3 n =
+            mesh.normals[i0] * b0 + mesh.normals[i1] * hit.b1 + mesh.normals[i2] * hit.b2;
+        if (dot(n, n) > 0) {
+            s.ns = normalize(n);
+            if (dot(s.ns, s.ng) < 0) {
+                s.ns = -s.ns;  // keep the shading normal on the geometric side
+            }
+        }
+    }
+    if (!mesh.uvs.empty()) {
+        s.u = mesh.uvs[2 * i0] * b0 + mesh.uvs[2 * i1] * hit.b1 + mesh.uvs[2 * i2] * hit.b2;
+        s.v = mesh.uvs[2 * i0 + 1] * b0 + mesh.uvs[2 * i1 + 1] * hit.b1
+              + mesh.uvs[2 * i2 + 1] * hit.b2;
+    }
+    return s;
+}
+
+// An origin pushed off the surface along the side the new ray leaves on.
+Vec3 offset_origin(Vec3 p, Vec3 ng, Vec3 direction) {
+    const float scale = 1e-4f * std::max({1.0f, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    return p + ng * (dot(direction, ng) > 0 ? scale : -scale);
+}
+
+class Recorder {
+public:
+    Recorder(const RenderContext& context, SampleResult& result)
+        : m_context(context), m_result(result) {}
+
+    // Adds `value` as the path: prefix, then `scatter` (if any), then `emitter`.
+    void add(const PathState& path, int scatter, EventTable::KindId emitter, Rgb value) {
+        if (!value.is_finite()) {
+            ++m_result.invalid;
+            return;
+        }
+        if (value.is_black()) {
+            return;
+        }
+        m_result.beauty += value;
+        const std::vector<BoundAov>& aovs = *m_context.aovs;
+        for (std::size_t a = 0; a < aovs.size(); ++a) {
+            KindDfa::State s = path.aov[a];
+            if (scatter >= 0) {
+                s = aovs[a].dfa.next(s, EventTable::KindId(scatter));
+            }
+            s = aovs[a].dfa.next(s, emitter);
+            if (aovs[a].dfa.accepting(s)) {
+                m_result.aovs[a] += value;
+            }
+        }
+    }
+
+    void step(PathState& path, EventTable::KindId kind) const {
+        const std::vector<BoundAov>& aovs = *m_context.aovs;
+        for (std::size_t a = 0; a < aovs.size(); ++a) {
+            path.aov[a] = aovs[a].dfa.next(path.aov[a], kind);
+        }
+    }
+
+private:
+    const RenderContext& m_context;
+    SampleResult& m_result;
+};
+
+// Next-event estimation at one vertex: one light sample, evaluated through every non-singular
+// lobe, each lobe its own contribution with its own event.
+void estimate_direct(const RenderContext& c,
+                     Recorder& recorder,
+                     const PathState& path,
+                     const SurfacePoint& sp,
+                     const Frame& frame,
+                     const SurfaceBsdf& bsdf,
+                     std::size_t mesh,
+                     Rng& rng) {
+    LightSample ls;
+    const float u_choice = rng.next(), u1 = rng.next(), u2 = rng.next();
+    if (!c.lights->sample(sp.p, u_choice, u1, u2, ls) || ls.pdf <= 0 || ls.radiance.is_black()) {
+        return;
+    }
+    const Vec3 wi = frame.to_local(ls.wi);
+    bool visible_known = false, visible = false;
+    for (int k = 0; k < kLobeCount; ++k) {
+        const auto lobe = LobeKind(k);
+        if (bsdf.lobe_probability(lobe) <= 0 || bsdf.is_delta(lobe)) {
+            continue;
+        }
+        const Rgb f = bsdf.eval(lobe, wi);
+        if (f.is_black()) {
+            continue;
+        }
+        if (!visible_known) {
+            const Vec3 origin = offset_origin(sp.p, sp.ng, ls.wi);
+            const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
+            visible = !c.tracer->occluded(origin, ls.wi, 0, t_max);
+            visible_known = true;
+        }
+        if (!visible) {
+            return;
+        }
+        float weight = 1;
+        if (c.integrator == IntegratorKind::Mis && !ls.delta) {
+            weight = power_heuristic(ls.pdf, bsdf.lobe_probability(lobe) * bsdf.pdf(lobe, wi));
+        }
+        const Rgb value = path.throughput * f * ls.radiance * (std::abs(wi.z) * weight / ls.pdf);
+        recorder.add(path, c.events->scatter(mesh, lobe), ls.kind, value);
+    }
+}
+
+}  // namespace
+
+void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& result) {
+    const Scene& scene = *c.scene;
+    result.beauty = {};
+    result.alpha = 0;
+    result.aovs.assign(c.aovs->size(), Rgb{});
+    result.invalid = 0;
+    Recorder recorder(c, result);
+
+    // Camera ray through a uniformly jittered point of the pixel (a box filter).
+    const float aspect = float(c.width) / float(c.height);
+    const float tan_half = std::tan(scene.camera.yfov / 2);
+    const float px = (float(x) + rng.next()) / float(c.width);
+    const float py = (float(y) + rng.next()) / float(c.height);
+    const Vec3 local{(2 * px - 1) * tan_half * aspect, (1 - 2 * py) * tan_half, -1};
+    Vec3 origin = scene.camera.world_from_camera.point({0, 0, 0});
+    Vec3 direction = normalize(scene.camera.world_from_camera.vector(local));
+
+    PathState path;
+    path.aov.resize(c.aovs->size());
+    for (std::size_t a = 0; a < c.aovs->size(); ++a) {
+        path.aov[a] = (*c.aovs)[a].dfa.start();
+    }
+    recorder.step(path, c.events->camera());
+    const bool sample_lights = c.integrator != IntegratorKind::Bsdf && !c.lights->empty();
+    // Emitters found by BSDF rays count for mis and bsdf; for light only when seen from the
+    // camera, since light sampling alone cannot follow singular chains or find O emitters.
+    auto counts_hit = [&](const PathState& p) {
+        return p.scattering_vertices == 0 || c.integrator != IntegratorKind::Light;
+    };
+
+    for (;;) {
+        // Intersect.
+        Hit hit;
+        if (!c.tracer->intersect(origin, direction, 0, kInfinity, hit)) {
+            // The ray leaves the scene: the environment, a B event.
+            if (scene.environment.present() && counts_hit(path)) {
+                float weight = 1;
+                if (c.integrator == IntegratorKind::Mis && !path.previous_delta) {
+                    weight =
+                        power_heuristic(path.previous_pdf, c.lights->pdf_environment(direction));
+                }
+                recorder.add(path, -1, c.events->background(),
+                             path.throughput * c.lights->environment(direction) * weight);
+            }
+            break;
+        }
+        if (path.scattering_vertices == 0) {
+            result.alpha = 1;
+        }
+        const SurfacePoint sp = surface_at(scene, hit);
+        const Mesh& mesh = scene.meshes[hit.mesh];
+        const Material& material = scene.materials[std::size_t(mesh.material)];
+        const Vec3 wo_world = -direction;
+        const bool front = dot(wo_world, sp.ng) > 0;
+
+        // Absorption inside a solid that the ray travelled through.
+        if (path.medium >= 0) {
+            const Material& medium = scene.materials[std::size_t(path.medium)];
+            if (medium.attenuation_distance > 0) {
+                const Rgb c_att = medium.attenuation_color;
+                const float d = hit.t / medium.attenuation_distance;
+                path.throughput *= Rgb(std::pow(std::max(c_att.r, 1e-6f), d),
+                                       std::pow(std::max(c_att.g, 1e-6f), d),
+                                       std::pow(std::max(c_att.b, 1e-6f), d));
+            }
+        }
+
+        // Emission: an L event for light materials, an O event otherwise.
+        if (!material.emission.is_black() && counts_hit(path)) {
+            const Rgb le = c.lights->emitted(hit.mesh, sp.u, sp.v, front);
+            if (!le.is_black()) {
+                float weight = 1;
+                if (material.is_light && c.integrator == IntegratorKind::Mis
+                    && !path.previous_delta) {
+                    const float pdf_light = c.lights->pdf_area_light(
+                        hit.mesh, hit.triangle, path.previous_point, sp.p, sp.ng);
+                    weight = power_heuristic(path.previous_pdf, pdf_light);
+                }
+                recorder.add(path, -1, c.events->emission(hit.mesh), path.throughput * le * weight);
+            }
+        }
+        if (path.scattering_vertices >= c.max_depth) {
+            break;
+        }
+
+        // The BSDF, in a frame whose normal faces the viewer.
+        const Vec3 n = front ? sp.ns : -sp.ns;
+        const Vec3 ng_view = front ? sp.ng : -sp.ng;
+        Frame frame(n);
+        if (dot(frame.n, wo_world) <= 0) {
+            frame = Frame(ng_view);  // shading normal facing away from the viewer
+        }
+        Rgb base = material.base_color;
+        if (material.base_color_texture >= 0) {
+            base *= scene.textures[std::size_t(material.base_color_texture)]->sample(sp.u, sp.v);
+        }
+        const SurfaceBsdf bsdf(material, (*c.albedo)[std::size_t(mesh.material)], base,
+                               frame.to_local(wo_world), front);
+
+        // Next-event estimation.
+        if (sample_lights) {
+            SurfacePoint view_side = sp;
+            view_side.ng = ng_view;
+            estimate_direct(c, recorder, path, view_side, frame, bsdf, hit.mesh, rng);
+        }
+
+        // Sample a lobe and a direction; the lobe is the vertex's event.
+        LobeKind lobe = LobeKind::Diffuse;
+        if (!bsdf.choose_lobe(rng.next(), lobe)) {
+            break;
+        }
+        const float u1 = rng.next(), u2 = rng.next();
+        const LobeSample s = bsdf.sample(lobe, u1, u2);
+        if (s.pdf <= 0 || s.weight.is_black()) {
+            break;
+        }
+        const float p_lobe = bsdf.lobe_probability(lobe);
+        path.throughput *= s.weight / p_lobe;
+        recorder.step(path, c.events->scatter(hit.mesh, lobe));
+        path.scattering_vertices += 1;
+        path.previous_delta = bsdf.is_delta(lobe);
+        path.previous_pdf = p_lobe * s.pdf;
+        path.previous_point = sp.p;
+        direction = normalize(frame.to_world(s.wi));
+        origin = offset_origin(sp.p, sp.ng, direction);
+
+        // Entering or leaving a solid refracting volume.
+        if (lobe == LobeKind::Transmission && !material.thin_walled) {
+            path.medium = dot(direction, sp.ng) < 0 ? mesh.material : -1;
+        }
+
+        // Russian roulette after a few bounces, keeping the estimate unbiased.
+        if (path.scattering_vertices >= 3) {
+            const float q = std::min(0.95f, path.throughput.max_component());
+            if (rng.next() >= q) {
+                break;
+            }
+            path.throughput = path.throughput / q;
+        }
+        if (!path.throughput.is_finite()) {
+            ++result.invalid;
+            break;
+        }
+    }
+}
+
+}  // namespace lpe::render

@@ -1,0 +1,154 @@
+// Tiles, threads, progress and cancellation around trace_sample.
+#include "render/renderer.h"
+
+#include "lpe/analysis.h"
+#include "render/events.h"
+#include "render/lights.h"
+#include "render/ray_tracer.h"
+
+#include <pmmintrin.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <xmmintrin.h>
+
+namespace lpe::render {
+
+namespace {
+
+constexpr int kTileSize = 16;
+
+// Warnings for AOVs that no path of this scene can match (a typo in a label, say).
+std::vector<std::string> check_aovs(const std::vector<AovRequest>& aovs, const EventTable& events) {
+    std::vector<std::string> warnings;
+    std::vector<const Node*> trees;
+    for (const AovRequest& aov : aovs) {
+        trees.push_back(&aov.expression.expression().root);
+    }
+    Expected<Analyzer> analyzer = Analyzer::create(trees, events.kinds());
+    if (!analyzer) {
+        return warnings;
+    }
+    for (std::size_t i = 0; i < aovs.size(); ++i) {
+        if (analyzer->language(i).empty()) {
+            warnings.push_back("AOV '" + aovs[i].name + "' ("
+                               + aovs[i].expression.expression().source
+                               + ") matches no light path this scene can produce");
+        }
+    }
+    return warnings;
+}
+
+}  // namespace
+
+Expected<RenderedFrame> render(const Scene& scene,
+                               const RenderSettings& settings,
+                               const std::vector<AovRequest>& aovs,
+                               const Progress& progress) {
+    Expected<std::shared_ptr<RayTracer>> tracer = RayTracer::create(scene, settings.threads);
+    if (!tracer) {
+        return tracer.errors();
+    }
+    const EventTable events(scene);
+    const LightSampler lights(scene, events);
+    std::vector<AlbedoTables> albedo;
+    for (const Material& m : scene.materials) {
+        albedo.push_back(AlbedoTables::compute(m));
+    }
+    std::vector<BoundAov> bound;
+    for (const AovRequest& aov : aovs) {
+        bound.push_back(
+            {aov.name, aov.expression.expression().source, aov.expression.bind(events.kinds())});
+    }
+
+    RenderContext context;
+    context.scene = &scene;
+    context.tracer = tracer->get();
+    context.events = &events;
+    context.lights = &lights;
+    context.albedo = &albedo;
+    context.aovs = &bound;
+    context.integrator = settings.integrator;
+    context.max_depth = settings.max_depth;
+    context.width = settings.width;
+    context.height = settings.height;
+
+    RenderedFrame frame;
+    frame.width = settings.width;
+    frame.height = settings.height;
+    frame.window =
+        settings.crop.empty() ? Crop{0, 0, settings.width, settings.height} : settings.crop;
+    frame.samples = settings.sample_end - settings.sample_begin;
+    const std::size_t pixels = std::size_t(settings.width) * std::size_t(settings.height);
+    frame.beauty.assign(pixels, Rgb{});
+    frame.beauty_squares.assign(pixels, Rgb{});
+    frame.alpha.assign(pixels, 0.0f);
+    frame.done.assign(pixels, 0);
+    for (const BoundAov& aov : bound) {
+        frame.aov_names.push_back(aov.name);
+        frame.aov_expressions.push_back(aov.expression);
+        frame.aovs.emplace_back(pixels, Rgb{});
+    }
+    frame.warnings = check_aovs(aovs, events);
+
+    // Tiles of the window, in row order; each pixel belongs to exactly one tile.
+    const Crop w = frame.window;
+    const int tiles_x = (w.x1 - w.x0 + kTileSize - 1) / kTileSize;
+    const int tiles_y = (w.y1 - w.y0 + kTileSize - 1) / kTileSize;
+    const std::int64_t total = std::int64_t(w.x1 - w.x0) * (w.y1 - w.y0) * frame.samples;
+    std::atomic<std::int64_t> done{0};
+    std::atomic<std::uint64_t> invalid{0};
+    std::atomic<bool> cancelled{false};
+
+    auto render_tile = [&](int tile) {
+        if (progress.cancel != nullptr && progress.cancel->load()) {
+            cancelled = true;
+            return;
+        }
+        // Denormals flushed to zero: Embree asks for it, and it keeps shading fast.
+        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+        const int tx = tile % tiles_x, ty = tile / tiles_x;
+        const int x0 = w.x0 + tx * kTileSize, y0 = w.y0 + ty * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, w.x1), y1 = std::min(y0 + kTileSize, w.y1);
+        SampleResult sample;
+        std::uint64_t tile_invalid = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                const std::size_t p = std::size_t(y) * std::size_t(settings.width) + std::size_t(x);
+                for (int s = settings.sample_begin; s < settings.sample_end; ++s) {
+                    Rng rng(settings.seed, p, std::uint64_t(s));
+                    trace_sample(context, x, y, rng, sample);
+                    frame.beauty[p] += sample.beauty;
+                    frame.beauty_squares[p] += sample.beauty * sample.beauty;
+                    frame.alpha[p] += sample.alpha;
+                    for (std::size_t a = 0; a < bound.size(); ++a) {
+                        frame.aovs[a][p] += sample.aovs[a];
+                    }
+                    tile_invalid += sample.invalid;
+                }
+                frame.done[p] = 1;
+            }
+        }
+        invalid += tile_invalid;
+        const std::int64_t now = done += std::int64_t(x1 - x0) * (y1 - y0) * frame.samples;
+        if (progress.report) {
+            progress.report(now, total);
+        }
+    };
+
+    tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                              for (int t = r.begin(); t != r.end(); ++t) {
+                                  render_tile(t);
+                              }
+                          });
+    });
+    frame.invalid = invalid.load();
+    frame.partial = cancelled.load();
+    return frame;
+}
+
+}  // namespace lpe::render
