@@ -39,6 +39,7 @@ struct Options {
     int max_depth = 8;
     std::vector<std::string> aovs;
     std::vector<std::string> presets;
+    std::string aov_file;
     int threads = 0;
     std::uint64_t seed = 0;
     std::string samples;
@@ -105,6 +106,14 @@ bool resolve_settings(const Options& o, render::RenderSettings& s) {
 
 // --aov NAME=EXPR and --preset NAME, compiled; errors printed with a caret.
 bool resolve_aovs(const Options& o, std::vector<render::AovRequest>& out) {
+    std::vector<NamedExpression> named;
+    if (!o.aov_file.empty()) {
+        std::optional<std::vector<NamedExpression>> from_file = read_aov_file(o.aov_file);
+        if (!from_file) {
+            return false;
+        }
+        named = std::move(*from_file);
+    }
     std::vector<std::string> arguments = o.aovs;
     for (const std::string& p : o.presets) {
         if (find_preset(p) == nullptr) {
@@ -120,6 +129,10 @@ bool resolve_aovs(const Options& o, std::vector<render::AovRequest>& out) {
         if (!aov) {
             return false;
         }
+        named.push_back(std::move(*aov));
+    }
+    for (NamedExpression& item : named) {
+        std::optional<NamedExpression> aov = std::move(item);
         for (const render::AovRequest& earlier : out) {
             if (earlier.name == aov->name) {
                 std::cerr << "lpe-render: error: --aov: the name '" << aov->name
@@ -229,6 +242,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--aov", o.aovs, "Render-time AOV NAME=EXPR (repeatable)");
     app.add_option("--preset", o.presets, "Render-time AOV from a preset name (repeatable)");
+    app.add_option("--aov-file", o.aov_file,
+                   "Render-time AOVs from a file: one 'NAME = EXPR' or preset per line");
     app.add_option("--threads", o.threads, "Threads (0 = all cores)")->check(CLI::Range(0, 4096));
     app.add_option("--seed", o.seed, "Random seed")->capture_default_str();
     app.add_option("--samples", o.samples, "Render only sample indices A to B-1 (A:B)");

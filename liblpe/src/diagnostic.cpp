@@ -63,9 +63,9 @@ std::size_t character_index(const std::vector<std::size_t>& starts,
     if (byte >= line_size) {
         return starts.size();
     }
-    return static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), byte)
-                                    - starts.begin())
-           - 1;
+    // A byte before the first character start (a stray UTF-8 continuation byte) is column 0.
+    const auto after = std::upper_bound(starts.begin(), starts.end(), byte);
+    return after == starts.begin() ? 0 : static_cast<std::size_t>(after - starts.begin()) - 1;
 }
 
 }  // namespace

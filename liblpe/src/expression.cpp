@@ -264,8 +264,11 @@ std::string to_explicit_string(const Node& node) {
             return joined(node, " - ");
         case NodeKind::Complement: {
             const Node& child = node.children[0];
-            return is_atom(child) ? "^" + to_explicit_string(child)
-                                  : "^(" + to_explicit_string(child) + ")";
+            // '^' applies to the unary after it, so ^^e needs no brackets (and gets none, so
+            // that the explicit form nests no deeper than the source did).
+            return is_atom(child) || child.kind == NodeKind::Complement
+                       ? "^" + to_explicit_string(child)
+                       : "^(" + to_explicit_string(child) + ")";
         }
         case NodeKind::Repeat: {
             const Node& child = node.children[0];

@@ -195,6 +195,23 @@ TEST(ParserTest, DeepNestingIsAnErrorNotACrash) {
     EXPECT_EQ(explicit_form(std::string(150, '(') + "CL" + std::string(150, ')')), "C L");
 }
 
+TEST(ParserTest, FuzzerFindingsStayFixed) {
+    // A stray UTF-8 continuation byte: an error at column 1, not a crash while formatting it.
+    for (const char* source : {"\xa2",
+                               "\xa2"
+                               "C",
+                               "\xb3]>L"}) {
+        Expected<Expression> parsed = parse_expression(source);
+        ASSERT_FALSE(parsed.has_value());
+        const std::string text = format_diagnostic("expression", source, parsed.errors().front());
+        EXPECT_NE(text.find("expression:1:1:"), std::string::npos) << text;
+    }
+    // 101 complements: the explicit form must parse again (it once bracketed every level).
+    const std::string carets = std::string(101, '^') + "C";
+    const std::string once = explicit_form(carets);
+    EXPECT_EQ(explicit_form(once), once);
+}
+
 TEST(ParserTest, RepeatCountsHaveALimit) {
     EXPECT_TRUE(parse_expression("C.{256}L").has_value());
     EXPECT_EQ(first_error("C.{257}L").kind, ErrorKind::BadRepeatCount);
