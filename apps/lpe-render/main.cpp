@@ -47,6 +47,7 @@ struct Options {
     std::string camera;
     bool half = false;
     bool variance = false;
+    bool data = false;
     bool quiet = false;
 };
 
@@ -184,7 +185,7 @@ int run(const Options& o) {
         return kExitFailure;
     }
     const render::Crop& w = frame->window;
-    bar.finish(std::int64_t(w.x1 - w.x0) * (w.y1 - w.y0) * frame->samples);
+    bar.finish(std::int64_t(w.x1 - w.x0) * (w.y1 - w.y0) * frame->samples, frame->rays);
     for (const std::string& warning : frame->warnings) {
         std::cerr << "lpe-render: warning: " << warning << "\n";
     }
@@ -196,6 +197,7 @@ int run(const Options& o) {
     render::ExrOptions exr;
     exr.half = o.half;
     exr.variance = o.variance;
+    exr.data = o.data;
     exr.attributes = {{"lpe:scene", o.scene},
                       {"lpe:integrator", render::integrator_name(settings.integrator)},
                       {"lpe:max_depth", std::to_string(settings.max_depth)},
@@ -251,6 +253,7 @@ int main(int argc, char** argv) {
     app.add_option("--camera", o.camera, "Camera node or camera name (default: the first)");
     app.add_flag("--half", o.half, "Write half-float channels");
     app.add_flag("--variance", o.variance, "Add variance.R/G/B: the variance of each pixel's mean");
+    app.add_flag("--data", o.data, "Add the data layers depth.Z, N.X/Y/Z and albedo.R/G/B");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
     try {
         app.parse(argc, argv);

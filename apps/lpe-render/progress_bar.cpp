@@ -60,7 +60,7 @@ void ProgressBar::update(std::int64_t done, std::int64_t total) {
     }
 }
 
-void ProgressBar::finish(std::int64_t done) {
+void ProgressBar::finish(std::int64_t samples, std::uint64_t rays) {
     if (m_quiet) {
         return;
     }
@@ -68,9 +68,11 @@ void ProgressBar::finish(std::int64_t done) {
     if (m_tty) {
         std::fprintf(stderr, "\n");
     }
-    std::fprintf(stderr, "lpe-render: %lld samples in %s (%.2f Msamples/s)\n",
-                 static_cast<long long>(done), seconds(elapsed).c_str(),
-                 elapsed > 0 ? double(done) / elapsed / 1e6 : 0.0);
+    const double mega = elapsed > 0 ? 1e-6 / elapsed : 0.0;
+    std::fprintf(stderr,
+                 "lpe-render: %lld samples, %llu rays in %s (%.2f Msamples/s, %.2f Mrays/s)\n",
+                 static_cast<long long>(samples), static_cast<unsigned long long>(rays),
+                 seconds(elapsed).c_str(), double(samples) * mega, double(rays) * mega);
 }
 
 }  // namespace lpe::app

@@ -14,7 +14,7 @@ public:
     /// Called from render threads with pixel-samples done and the total.
     void update(std::int64_t done, std::int64_t total);
     /// Ends the bar's line and prints the totals.
-    void finish(std::int64_t done);
+    void finish(std::int64_t samples, std::uint64_t rays);
 
 private:
     using Clock = std::chrono::steady_clock;

@@ -33,6 +33,11 @@ std::vector<Diagnostic> write_exr(const RenderedFrame& frame,
             names.emplace_back(c);
         }
     }
+    if (options.data) {
+        for (const char* c : {"depth.Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}) {
+            names.emplace_back(c);
+        }
+    }
     const int channels = int(names.size());
 
     OIIO::ImageSpec spec(width, height, channels,
@@ -89,6 +94,19 @@ std::vector<Diagnostic> write_exr(const RenderedFrame& frame,
                 out[c++] = std::max(0.0f, (second.r - mean.r * mean.r) * k);
                 out[c++] = std::max(0.0f, (second.g - mean.g * mean.g) * k);
                 out[c++] = std::max(0.0f, (second.b - mean.b * mean.b) * k);
+            }
+            if (options.data) {
+                // Averages over the samples that hit something: coverage-weighted means would
+                // blend depth with the background at silhouettes, which no compositor wants.
+                const float hits = frame.alpha[p];
+                const float inv = hits > 0 ? 1.0f / hits : 0.0f;
+                out[c++] = frame.depth[p] * inv;
+                const Vec3 nsum = frame.normal[p];
+                const float len = std::sqrt(dot(nsum, nsum));
+                const Vec3 normal = len > 0 ? nsum / len : Vec3{};
+                out[c++] = normal.x, out[c++] = normal.y, out[c++] = normal.z;
+                const Rgb a = frame.albedo[p] * inv;
+                out[c++] = a.r, out[c++] = a.g, out[c++] = a.b;
             }
         }
     }

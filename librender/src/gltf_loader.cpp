@@ -54,12 +54,51 @@ bool keep_image_bytes(tinygltf::Image* image,
     return true;
 }
 
+/// The length of the valid UTF-8 sequence starting at `i`, or 0.
+std::size_t utf8_length(const std::string& s, std::size_t i) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    const std::size_t n = c >= 0xF0 && c <= 0xF4  ? 4
+                          : c >= 0xE0             ? 3
+                          : c >= 0xC2 && c < 0xE0 ? 2
+                                                  : 0;
+    if (n == 0 || i + n > s.size()) {
+        return 0;
+    }
+    for (std::size_t k = 1; k < n; ++k) {
+        if ((byte(i + k) & 0xC0) != 0x80) {
+            return 0;
+        }
+    }
+    return n;
+}
+
+/// tinygltf's JSON errors quote the bytes around the failure, which in a damaged file can be
+/// anything: escape control characters and invalid UTF-8 so that a message stays printable.
+std::string printable(const std::string& text) {
+    static const char* kHex = "0123456789abcdef";
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c >= 0x20 && c < 0x7F) {
+            out += text[i++];
+        } else if (const std::size_t n = c >= 0x80 ? utf8_length(text, i) : 0; n > 0) {
+            out.append(text, i, n);
+            i += n;
+        } else {
+            out += std::string("\\x") + kHex[c >> 4] + kHex[c & 15];
+            ++i;
+        }
+    }
+    return out;
+}
+
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> lines;
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) {
         if (!line.empty()) {
-            lines.push_back(line);
+            lines.push_back(printable(line));
         }
     }
     return lines;
@@ -76,7 +115,7 @@ Diagnostic make_diagnostic(Severity severity,
     return d;
 }
 
-/// The outcome of tinygltf's parse: the model, or its messages as our diagnostics.
+/// The outcome of tinygltf's parse, its messages turned into our diagnostics.
 struct Parsed {
     bool ok = false;
     std::vector<Diagnostic> errors;
@@ -91,6 +130,12 @@ Parsed parse_file(const std::string& path, bool binary, tinygltf::Model& model) 
     parsed.ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                        : loader.LoadASCIIFromFile(&model, &err, &warn, path);
     for (const std::string& line : lines_of(warn)) {
+        // Image files are read (and a missing one reported) by the loader itself, and only if
+        // a material uses them; tinygltf's own attempt would say it twice.
+        if (line.rfind("File not found : ", 0) == 0
+            || line.rfind("Failed to load external 'uri' for image[", 0) == 0) {
+            continue;
+        }
         parsed.warnings.push_back(make_diagnostic(Severity::Warning, path + ": " + line));
     }
     std::vector<std::string> err_lines = lines_of(err);

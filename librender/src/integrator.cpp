@@ -125,6 +125,8 @@ public:
         }
     }
 
+    void count_ray() { ++m_result.rays; }
+
     void step(PathState& path, EventTable::KindId kind) const {
         const std::vector<BoundAov>& aovs = *m_context.aovs;
         for (std::size_t a = 0; a < aovs.size(); ++a) {
@@ -168,6 +170,7 @@ void estimate_direct(const RenderContext& c,
             const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
             visible = !c.tracer->occluded(origin, ls.wi, 0, t_max);
             visible_known = true;
+            recorder.count_ray();
         }
         if (!visible) {
             return;
@@ -189,6 +192,10 @@ void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& 
     result.alpha = 0;
     result.aovs.assign(c.aovs->size(), Rgb{});
     result.invalid = 0;
+    result.rays = 0;
+    result.depth = 0;
+    result.normal = {};
+    result.albedo = {};
     Recorder recorder(c, result);
 
     // Camera ray through a uniformly jittered point of the pixel (a box filter).
@@ -216,6 +223,7 @@ void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& 
     for (;;) {
         // Intersect.
         Hit hit;
+        ++result.rays;
         if (!c.tracer->intersect(origin, direction, 0, kInfinity, hit)) {
             // The ray leaves the scene: the environment, a B event.
             if (scene.environment.present() && counts_hit(path)) {
@@ -228,9 +236,6 @@ void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& 
                              path.throughput * c.lights->environment(direction) * weight);
             }
             break;
-        }
-        if (path.scattering_vertices == 0) {
-            result.alpha = 1;
         }
         const SurfacePoint sp = surface_at(scene, hit);
         const Mesh& mesh = scene.meshes[hit.mesh];
@@ -281,6 +286,15 @@ void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& 
         }
         const SurfaceBsdf bsdf(material, (*c.albedo)[std::size_t(mesh.material)], base,
                                frame.to_local(wo_world), front);
+        if (path.scattering_vertices == 0) {
+            // Coverage and the data layers come from the camera ray's hit.
+            result.alpha = 1;
+            const Vec3 eye = scene.camera.world_from_camera.point({0, 0, 0});
+            const Vec3 forward = normalize(scene.camera.world_from_camera.vector({0, 0, -1}));
+            result.depth = dot(sp.p - eye, forward);
+            result.normal = frame.n;
+            result.albedo = base;
+        }
 
         // Next-event estimation.
         if (sample_lights) {

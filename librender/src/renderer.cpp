@@ -84,6 +84,9 @@ Expected<RenderedFrame> render(const Scene& scene,
     frame.beauty_squares.assign(pixels, Rgb{});
     frame.alpha.assign(pixels, 0.0f);
     frame.done.assign(pixels, 0);
+    frame.depth.assign(pixels, 0.0f);
+    frame.normal.assign(pixels, Vec3{});
+    frame.albedo.assign(pixels, Rgb{});
     for (const BoundAov& aov : bound) {
         frame.aov_names.push_back(aov.name);
         frame.aov_expressions.push_back(aov.expression);
@@ -98,6 +101,7 @@ Expected<RenderedFrame> render(const Scene& scene,
     const std::int64_t total = std::int64_t(w.x1 - w.x0) * (w.y1 - w.y0) * frame.samples;
     std::atomic<std::int64_t> done{0};
     std::atomic<std::uint64_t> invalid{0};
+    std::atomic<std::uint64_t> rays{0};
     std::atomic<bool> cancelled{false};
 
     auto render_tile = [&](int tile) {
@@ -113,6 +117,7 @@ Expected<RenderedFrame> render(const Scene& scene,
         const int x1 = std::min(x0 + kTileSize, w.x1), y1 = std::min(y0 + kTileSize, w.y1);
         SampleResult sample;
         std::uint64_t tile_invalid = 0;
+        std::uint64_t tile_rays = 0;
         for (int y = y0; y < y1; ++y) {
             for (int x = x0; x < x1; ++x) {
                 const std::size_t p = std::size_t(y) * std::size_t(settings.width) + std::size_t(x);
@@ -126,11 +131,16 @@ Expected<RenderedFrame> render(const Scene& scene,
                         frame.aovs[a][p] += sample.aovs[a];
                     }
                     tile_invalid += sample.invalid;
+                    tile_rays += sample.rays;
+                    frame.depth[p] += sample.depth;
+                    frame.normal[p] += sample.normal;
+                    frame.albedo[p] += sample.albedo;
                 }
                 frame.done[p] = 1;
             }
         }
         invalid += tile_invalid;
+        rays += tile_rays;
         const std::int64_t now = done += std::int64_t(x1 - x0) * (y1 - y0) * frame.samples;
         if (progress.report) {
             progress.report(now, total);
@@ -147,6 +157,7 @@ Expected<RenderedFrame> render(const Scene& scene,
                           });
     });
     frame.invalid = invalid.load();
+    frame.rays = rays.load();
     frame.partial = cancelled.load();
     return frame;
 }

@@ -45,3 +45,27 @@ lpe_cli_test(aov_file_bad_expression 2 check --aov-file ${CMAKE_CURRENT_SOURCE_D
 lpe_cli_test(aov_file_unknown_preset 2 check --aov-file ${CMAKE_CURRENT_SOURCE_DIR}/inputs/unknown_preset.txt)
 lpe_cli_test(aov_file_missing 2 check --aov-file ${CMAKE_CURRENT_SOURCE_DIR}/inputs/does_not_exist.txt)
 lpe_cli_test(check_without_aovs 2 check)
+
+# lpe-render: bad flags, bad scenes and bad expressions each give their message and exit 2.
+function(lpe_render_cli_test name status)
+    add_test(NAME cli.render_${name}
+             COMMAND bash ${EXPECT} ${status} ${GOLDEN}/render_${name}.txt $<TARGET_FILE:lpe-render> ${ARGN})
+    set_tests_properties(cli.render_${name} PROPERTIES LABELS "diagnostics")
+endfunction()
+set(FURNACE ${PROJECT_SOURCE_DIR}/examples/furnace/furnace.gltf)
+set(SCRATCH scratch.exr)  # relative to the test directory, so messages do not name the build tree
+lpe_render_cli_test(missing_scene 2 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/no_such_scene.gltf -o ${SCRATCH})
+lpe_render_cli_test(malformed_json 2 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/malformed.gltf -o ${SCRATCH})
+lpe_render_cli_test(index_out_of_range 2 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/bad_index.gltf -o ${SCRATCH})
+lpe_render_cli_test(bad_resolution 2 ${FURNACE} -o ${SCRATCH} --res 64by64)
+lpe_render_cli_test(bad_samples 2 ${FURNACE} -o ${SCRATCH} --samples 8:4)
+lpe_render_cli_test(bad_crop 2 ${FURNACE} -o ${SCRATCH} --res 64x64 --crop 0,0,65,10)
+lpe_render_cli_test(bad_integrator 2 ${FURNACE} -o ${SCRATCH} --integrator path)
+lpe_render_cli_test(bad_aov 2 ${FURNACE} -o ${SCRATCH} --aov "diffuse=C<RD L")
+lpe_render_cli_test(unknown_preset 2 ${FURNACE} -o ${SCRATCH} --preset lightning)
+lpe_render_cli_test(aov_matching_nothing 0 ${FURNACE} -o ${SCRATCH} --res 8x8 --spp 1 -q
+                    "--aov=cube=C.'cube'.*")
+add_test(NAME cli.render_failure_leaves_output_intact
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_intact.sh $<TARGET_FILE:lpe-render>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/inputs/malformed.gltf)
+set_tests_properties(cli.render_failure_leaves_output_intact PROPERTIES LABELS "diagnostics")

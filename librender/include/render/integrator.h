@@ -39,6 +39,11 @@ struct SampleResult {
     float alpha = 0;            ///< 1 when the camera ray hit geometry
     std::vector<Rgb> aovs;      ///< one per BoundAov
     std::uint32_t invalid = 0;  ///< NaN or infinite contributions dropped
+    std::uint32_t rays = 0;     ///< closest-hit and shadow rays traced
+    // What the camera ray hit first (zero where it hit nothing), for the data layers.
+    float depth = 0;  ///< distance along the camera's view axis
+    Vec3 normal;      ///< world-space shading normal, facing the camera
+    Rgb albedo;       ///< base colour (textured)
 };
 
 /// Everything a sample needs, shared read-only by all threads.

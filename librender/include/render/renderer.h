@@ -55,6 +55,10 @@ struct RenderedFrame {
     std::vector<std::string> aov_names, aov_expressions;
     std::vector<std::vector<Rgb>> aovs;  ///< sums, one image per AOV
     std::uint64_t invalid = 0;           ///< NaN or infinite contributions dropped
+    std::uint64_t rays = 0;              ///< closest-hit and shadow rays traced
+    std::vector<float> depth;            ///< sums of the camera-ray hit depth
+    std::vector<Vec3> normal;            ///< sums of the camera-ray hit normal
+    std::vector<Rgb> albedo;             ///< sums of the camera-ray hit albedo
     std::vector<std::string> warnings;   ///< e.g. AOVs matching nothing this scene can produce
 };
 

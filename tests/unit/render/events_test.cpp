@@ -177,5 +177,22 @@ TEST(EventsTest, DiffuseTransmissionIsTD) {
                  "translucent leaf");
 }
 
+TEST(EventsTest, DataLayersDescribeTheFirstHit) {
+    Scene scene = light_ahead();
+    scene.materials[0].base_color = Rgb(0.25f, 0.5f, 0.75f);
+    RenderSettings s;
+    s.width = s.height = 8;
+    s.sample_end = 4;
+    Expected<RenderedFrame> f = render(scene, s, {}, {});
+    ASSERT_TRUE(f.has_value());
+    for (std::size_t p = 0; p < f->depth.size(); ++p) {
+        ASSERT_EQ(f->alpha[p], 4.0f);
+        EXPECT_NEAR(f->depth[p] / 4, 2.0f, 1e-4f);  // the quad is 2 units down the view axis
+        EXPECT_NEAR(f->normal[p].z / 4, 1.0f, 1e-6f);
+        EXPECT_NEAR(f->albedo[p].b / 4, 0.75f, 1e-6f);
+    }
+    EXPECT_GT(f->rays, 0u);
+}
+
 }  // namespace
 }  // namespace lpe::render

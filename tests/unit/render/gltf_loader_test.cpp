@@ -996,6 +996,16 @@ TEST_F(GltfLoaderTest, MalformedJsonIsAnError) {
         << messages(scene.errors());
 }
 
+TEST_F(GltfLoaderTest, DamagedBytesInMessagesAreEscaped) {
+    test::write_text(path(), std::string("{ \"asset\": \x01\xff\xfe }"));
+    const auto scene = load_gltf(path());
+    ASSERT_FALSE(scene);
+    for (const char c : scene.errors()[0].message) {
+        EXPECT_TRUE(static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f)
+            << scene.errors()[0].message;
+    }
+}
+
 TEST_F(GltfLoaderTest, GlbLoadsAndTruncatedGlbIsAnError) {
     const std::vector<std::uint8_t> glb = triangle_scene().glb();
     std::ofstream(path("scene.glb"), std::ios::binary)
