@@ -30,6 +30,7 @@ include(DebianDeps)
 
 add_subdirectory(liblpe)
 add_subdirectory(librender)
+add_subdirectory(comp)
 add_subdirectory(apps)
 
 if(LPE_BUILD_TESTS)

@@ -12,10 +12,15 @@ add_library(lpe
     src/lexer.cpp
     src/nfa.cpp
     src/parser.cpp
+    src/path_key.cpp
+    src/path_log.cpp
+    src/path_log_io.cpp
     src/path_notation.cpp
     src/presets.cpp
     src/trie.cpp
 )
 add_library(lpe::lpe ALIAS lpe)
 target_include_directories(lpe PUBLIC include PRIVATE src)
-target_link_libraries(lpe PRIVATE lpe_warnings)
+# zlib compresses the path log's sections and checksums them.
+find_package(ZLIB REQUIRED)
+target_link_libraries(lpe PRIVATE lpe_warnings ZLIB::ZLIB)

@@ -5,5 +5,8 @@ add_executable(lpe-comp
     check_command.cpp
     explain_command.cpp
     presets_command.cpp
+    eval_command.cpp
+    info_command.cpp
+    merge_command.cpp
 )
-target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe_app_common CLI11::CLI11 lpe_warnings)
+target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe::comp lpe_app_common CLI11::CLI11 lpe_warnings)

@@ -16,6 +16,9 @@ void add_match_command(CLI::App& app, const GlobalOptions& options, int& exit_co
 void add_check_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
 void add_explain_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
 void add_presets_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
+void add_eval_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
+void add_info_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
+void add_merge_command(CLI::App& app, const GlobalOptions& options, int& exit_code);
 
 /// Exit codes of every lpe command.
 constexpr int kExitSuccess = 0;

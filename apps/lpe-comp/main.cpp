@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
     add_check_command(app, options, exit_code);
     add_explain_command(app, options, exit_code);
     add_presets_command(app, options, exit_code);
+    add_eval_command(app, options, exit_code);
+    add_info_command(app, options, exit_code);
+    add_merge_command(app, options, exit_code);
 
     try {
         app.parse(argc, argv);

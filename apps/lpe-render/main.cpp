@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <string>
@@ -49,6 +50,8 @@ struct Options {
     bool variance = false;
     bool data = false;
     bool quiet = false;
+    std::string log;
+    int log_prefix = 4;
 };
 
 bool parse_pair(const std::string& text, char separator, int& a, int& b) {
@@ -101,6 +104,8 @@ bool resolve_settings(const Options& o, render::RenderSettings& s) {
     }
     s.max_depth = o.max_depth;
     s.seed = o.seed;
+    s.log_prefix_length = o.log.empty() ? -1 : o.log_prefix;
+    s.scene_name = std::filesystem::path(o.scene).filename().string();
     s.threads = o.threads;
     return true;
 }
@@ -212,6 +217,15 @@ int run(const Options& o) {
         }
         return kExitFailure;
     }
+    if (frame->has_log) {
+        const std::vector<Diagnostic> log_errors = write_path_log(frame->log, o.log);
+        if (!log_errors.empty()) {
+            for (const Diagnostic& d : log_errors) {
+                std::cerr << "lpe-render: error: " << d.message << "\n";
+            }
+            return kExitFailure;
+        }
+    }
     if (frame->partial) {
         std::cerr << "lpe-render: interrupted: wrote the finished tiles to " << o.output
                   << " (marked partial)\n";
@@ -255,6 +269,12 @@ int main(int argc, char** argv) {
     app.add_flag("--variance", o.variance, "Add variance.R/G/B: the variance of each pixel's mean");
     app.add_flag("--data", o.data, "Add the data layers depth.Z, N.X/Y/Z and albedo.R/G/B");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
+    app.add_option("--log", o.log,
+                   "Also write the path log (.lpl) that lpe-comp evaluates AOVs from");
+    app.add_option("--log-prefix", o.log_prefix,
+                   "K: scattering vertices each log key keeps exactly")
+        ->check(CLI::Range(0, 64))
+        ->capture_default_str();
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

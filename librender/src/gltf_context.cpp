@@ -182,6 +182,24 @@ bool read_rgb(LoadContext& ctx,
     return true;
 }
 
+namespace {
+
+/// Where a known key is read, for a note when one is put somewhere else.
+std::string where_read(const std::string& key) {
+    if (key == "lpe_label") {
+        return "lpe_label is read from nodes (in Blender, Object custom properties) and materials";
+    }
+    if (key == "lpe_light") {
+        return "lpe_light is read from materials";
+    }
+    if (key == "lpe_environment") {
+        return "lpe_environment is read from the scene's extras, the file's or the asset's";
+    }
+    return "";
+}
+
+}  // namespace
+
 void check_lpe_keys(LoadContext& ctx,
                     const tinygltf::Value& extras,
                     const std::string& where,
@@ -189,6 +207,10 @@ void check_lpe_keys(LoadContext& ctx,
     for (const std::string& key : extras.Keys()) {
         if (key.rfind("lpe_", 0) != 0
             || std::find(accepted.begin(), accepted.end(), key) != accepted.end()) {
+            continue;
+        }
+        if (const std::string note = where_read(key); !note.empty()) {
+            ctx.error(where, "'" + key + "' is not read here", {note}, ErrorKind::UnknownName);
             continue;
         }
         std::string what = "unknown key '" + key + "'";

@@ -109,8 +109,9 @@ bool read_label(LoadContext& ctx,
                 const std::string& where,
                 std::string& label);
 
-/// Checks the keys starting with "lpe_" of an extras object: any other than `accepted` is an
-/// error naming the closest accepted key. Other keys belong to the user and are left alone.
+/// Checks the keys starting with "lpe_" of an extras object: one that belongs elsewhere is an
+/// error saying where, any other unknown one an error naming the closest accepted key. Other
+/// keys belong to the user and are left alone.
 void check_lpe_keys(LoadContext& ctx,
                     const tinygltf::Value& extras,
                     const std::string& where,
@@ -174,6 +175,10 @@ void choose_camera(LoadContext& ctx,
 
 /// Reads lpe_environment from the scene's extras, else the file's or the asset's.
 void read_environment(LoadContext& ctx, int scene);
+
+/// lpe_ keys where the loader never reads them (a mesh's or a camera's extras, say) are errors:
+/// a label put on Blender's mesh data instead of its object would otherwise vanish silently.
+void check_misplaced_lpe_keys(LoadContext& ctx);
 
 /// Warns about label strings an expression cannot tell apart: object (or light) label 'mX'
 /// and material label 'X', object label 'mcoat' or 'msheen' and the lobe labels.

@@ -56,6 +56,25 @@ bool read_label(LoadContext& ctx,
     return true;
 }
 
+void check_misplaced_lpe_keys(LoadContext& ctx) {
+    const tinygltf::Model& model = ctx.model;
+    for (std::size_t i = 0; i < model.meshes.size(); ++i) {
+        const std::string where = item_path("meshes", i);
+        check_lpe_keys(ctx, model.meshes[i].extras, where + ".extras", {});
+        for (std::size_t p = 0; p < model.meshes[i].primitives.size(); ++p) {
+            check_lpe_keys(ctx, model.meshes[i].primitives[p].extras,
+                           where + "." + item_path("primitives", p) + ".extras", {});
+        }
+    }
+    for (std::size_t i = 0; i < model.cameras.size(); ++i) {
+        check_lpe_keys(ctx, model.cameras[i].extras, item_path("cameras", i) + ".extras", {});
+    }
+    for (std::size_t i = 0; i < model.lights.size(); ++i) {
+        check_lpe_keys(ctx, model.lights[i].extras,
+                       "extensions.KHR_lights_punctual." + item_path("lights", i) + ".extras", {});
+    }
+}
+
 void check_label_collisions(LoadContext& ctx) {
     const Scene& scene = ctx.scene;
     // Only labels that reach vertices matter: materials that some mesh uses.

@@ -188,6 +188,7 @@ void convert(gltf::LoadContext& ctx, const LoadOptions& options) {
         // A required extension changes what the rest of the file means: stop here.
         return;
     }
+    gltf::check_misplaced_lpe_keys(ctx);
     gltf::convert_materials(ctx);
     const gltf::SceneGraph graph = gltf::traverse_scene(ctx);
     gltf::flatten_meshes(ctx, graph.meshes);

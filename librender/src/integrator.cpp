@@ -46,12 +46,13 @@ float power_heuristic(float a, float b) {
 // Everything that survives one iteration of the path loop.
 struct PathState {
     Rgb throughput{1.0f};
-    int scattering_vertices = 0;      ///< R/T vertices on the path so far
-    bool previous_delta = true;       ///< the last vertex was the camera or a singular lobe
-    float previous_pdf = 0;           ///< lobe choice times lobe density of the last bounce
-    Vec3 previous_point;              ///< where the last bounce happened
-    int medium = -1;                  ///< material whose solid interior the ray is in
-    std::vector<KindDfa::State> aov;  ///< each AOV's automaton after the path's vertices
+    int scattering_vertices = 0;            ///< R/T vertices on the path so far
+    bool previous_delta = true;             ///< the last vertex was the camera or a singular lobe
+    float previous_pdf = 0;                 ///< lobe choice times lobe density of the last bounce
+    Vec3 previous_point;                    ///< where the last bounce happened
+    int medium = -1;                        ///< material whose solid interior the ray is in
+    std::vector<KindDfa::State> aov;        ///< each AOV's automaton after the path's vertices
+    std::vector<EventTable::KindId> kinds;  ///< the scattering vertices so far, for the log
 };
 
 // The surface at a hit, in world space.
@@ -112,6 +113,16 @@ public:
             return;
         }
         m_result.beauty += value;
+        if (m_result.log != nullptr) {
+            // The full signature: the path's vertices, the lobe of this estimate, the emitter.
+            m_signature = path.kinds;
+            if (scatter >= 0) {
+                m_signature.push_back(EventTable::KindId(scatter));
+            }
+            m_result.log->add(m_result.log_x, m_result.log_y, m_signature.data(),
+                              m_signature.size(), emitter, m_context.log_prefix_length,
+                              LogValue{value.r, value.g, value.b});
+        }
         const std::vector<BoundAov>& aovs = *m_context.aovs;
         for (std::size_t a = 0; a < aovs.size(); ++a) {
             KindDfa::State s = path.aov[a];
@@ -137,6 +148,7 @@ public:
 private:
     const RenderContext& m_context;
     SampleResult& m_result;
+    std::vector<EventTable::KindId> m_signature;
 };
 
 // Next-event estimation at one vertex: one light sample, evaluated through every non-singular
@@ -316,6 +328,7 @@ void trace_sample(const RenderContext& c, int x, int y, Rng& rng, SampleResult& 
         const float p_lobe = bsdf.lobe_probability(lobe);
         path.throughput *= s.weight / p_lobe;
         recorder.step(path, c.events->scatter(hit.mesh, lobe));
+        path.kinds.push_back(c.events->scatter(hit.mesh, lobe));
         path.scattering_vertices += 1;
         path.previous_delta = bsdf.is_delta(lobe);
         path.previous_pdf = p_lobe * s.pdf;

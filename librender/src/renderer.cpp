@@ -72,6 +72,7 @@ Expected<RenderedFrame> render(const Scene& scene,
     context.max_depth = settings.max_depth;
     context.width = settings.width;
     context.height = settings.height;
+    context.log_prefix_length = std::max(0, settings.log_prefix_length);
 
     RenderedFrame frame;
     frame.width = settings.width;
@@ -103,6 +104,17 @@ Expected<RenderedFrame> render(const Scene& scene,
     std::atomic<std::uint64_t> invalid{0};
     std::atomic<std::uint64_t> rays{0};
     std::atomic<bool> cancelled{false};
+    // One log builder per tile, assembled in tile order afterwards.
+    const bool logging = settings.log_prefix_length >= 0;
+    std::vector<PathLogTile> log_tiles;
+    if (logging) {
+        for (int t = 0; t < tiles_x * tiles_y; ++t) {
+            const int tx0 = w.x0 + (t % tiles_x) * kTileSize,
+                      ty0 = w.y0 + (t / tiles_x) * kTileSize;
+            log_tiles.emplace_back(tx0, ty0, std::min(tx0 + kTileSize, w.x1),
+                                   std::min(ty0 + kTileSize, w.y1));
+        }
+    }
 
     auto render_tile = [&](int tile) {
         if (progress.cancel != nullptr && progress.cancel->load()) {
@@ -116,6 +128,7 @@ Expected<RenderedFrame> render(const Scene& scene,
         const int x0 = w.x0 + tx * kTileSize, y0 = w.y0 + ty * kTileSize;
         const int x1 = std::min(x0 + kTileSize, w.x1), y1 = std::min(y0 + kTileSize, w.y1);
         SampleResult sample;
+        sample.log = logging ? &log_tiles[std::size_t(tile)] : nullptr;
         std::uint64_t tile_invalid = 0;
         std::uint64_t tile_rays = 0;
         for (int y = y0; y < y1; ++y) {
@@ -123,7 +136,12 @@ Expected<RenderedFrame> render(const Scene& scene,
                 const std::size_t p = std::size_t(y) * std::size_t(settings.width) + std::size_t(x);
                 for (int s = settings.sample_begin; s < settings.sample_end; ++s) {
                     Rng rng(settings.seed, p, std::uint64_t(s));
+                    sample.log_x = x;
+                    sample.log_y = y;
                     trace_sample(context, x, y, rng, sample);
+                    if (sample.log != nullptr) {
+                        sample.log->add_alpha(x, y, sample.alpha);
+                    }
                     frame.beauty[p] += sample.beauty;
                     frame.beauty_squares[p] += sample.beauty * sample.beauty;
                     frame.alpha[p] += sample.alpha;
@@ -156,6 +174,23 @@ Expected<RenderedFrame> render(const Scene& scene,
                               }
                           });
     });
+    if (logging) {
+        PathLogInfo info;
+        info.width = settings.width;
+        info.height = settings.height;
+        info.x0 = w.x0, info.y0 = w.y0, info.x1 = w.x1, info.y1 = w.y1;
+        info.sample_begin = settings.sample_begin;
+        info.sample_end = settings.sample_end;
+        info.prefix_length = settings.log_prefix_length;
+        info.max_depth = settings.max_depth;
+        info.seed = settings.seed;
+        info.integrator = integrator_name(settings.integrator);
+        info.scene = settings.scene_name;
+        info.camera = events.camera();
+        info.kinds = events.kinds();
+        frame.log = assemble_log(std::move(info), log_tiles);
+        frame.has_log = true;
+    }
     frame.invalid = invalid.load();
     frame.rays = rays.load();
     frame.partial = cancelled.load();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "lpe/automaton.h"
+#include "lpe/path_log.h"
 #include "render/bsdf.h"
 #include "render/events.h"
 #include "render/lights.h"
@@ -44,6 +45,9 @@ struct SampleResult {
     float depth = 0;  ///< distance along the camera's view axis
     Vec3 normal;      ///< world-space shading normal, facing the camera
     Rgb albedo;       ///< base colour (textured)
+    // Where contributions also go into the path log (null: no log).
+    PathLogTile* log = nullptr;
+    int log_x = 0, log_y = 0;
 };
 
 /// Everything a sample needs, shared read-only by all threads.
@@ -55,7 +59,8 @@ struct RenderContext {
     const std::vector<AlbedoTables>* albedo = nullptr;  ///< one per material
     const std::vector<BoundAov>* aovs = nullptr;
     IntegratorKind integrator = IntegratorKind::Mis;
-    int max_depth = 8;  ///< most scattering vertices in a path
+    int max_depth = 8;          ///< most scattering vertices in a path
+    int log_prefix_length = 0;  ///< K of the path log's keys
     int width = 0, height = 0;
 };
 

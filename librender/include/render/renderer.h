@@ -28,6 +28,8 @@ struct RenderSettings {
     IntegratorKind integrator = IntegratorKind::Mis;
     int threads = 0;  ///< 0 = all cores
     Crop crop;
+    int log_prefix_length = -1;  ///< K of the path log; -1 = no path log
+    std::string scene_name;      ///< recorded in the path log
 };
 
 /// A render-time AOV to evaluate while rendering.
@@ -60,6 +62,8 @@ struct RenderedFrame {
     std::vector<Vec3> normal;            ///< sums of the camera-ray hit normal
     std::vector<Rgb> albedo;             ///< sums of the camera-ray hit albedo
     std::vector<std::string> warnings;   ///< e.g. AOVs matching nothing this scene can produce
+    bool has_log = false;
+    PathLog log;  ///< the path log, when asked for
 };
 
 /// Renders `scene`. Errors come from Embree; AOVs that cannot match any path of this scene

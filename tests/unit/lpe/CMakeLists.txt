@@ -8,3 +8,4 @@ lpe_add_gtest(path_notation_test SOURCES path_notation_test.cpp LIBS ${LPE_UNIT_
 lpe_add_gtest(trie_test SOURCES trie_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(differential_test SOURCES differential_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(match_table_test SOURCES match_table_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
+lpe_add_gtest(path_key_test SOURCES path_key_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)

@@ -2,11 +2,15 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 
 # The loader tests write glTF documents with nlohmann::json and images with OpenImageIO.
-lpe_add_gtest(gltf_loader_test SOURCES gltf_loader_test.cpp
-    LIBS lpe::render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json LABELS unit)
+set(LPE_GLTF_TEST_LIBS lpe::render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+lpe_add_gtest(gltf_loader_test SOURCES gltf_loader_test.cpp LIBS ${LPE_GLTF_TEST_LIBS} LABELS unit)
+lpe_add_gtest(gltf_materials_test SOURCES gltf_materials_test.cpp
+    LIBS ${LPE_GLTF_TEST_LIBS} LABELS unit)
+lpe_add_gtest(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS ${LPE_GLTF_TEST_LIBS} LABELS unit)
 lpe_add_gtest(texture_test SOURCES texture_test.cpp LIBS lpe::render LABELS unit)
 
 # The path tracer: analytic answers (statistical), light path events, determinism.
 lpe_add_gtest(integrator_test SOURCES integrator_test.cpp LIBS lpe::render LABELS stats)
 lpe_add_gtest(events_test SOURCES events_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(determinism_test SOURCES determinism_test.cpp LIBS lpe::render LABELS unit)
+lpe_add_gtest(path_log_test SOURCES path_log_test.cpp LIBS lpe::render LABELS unit)

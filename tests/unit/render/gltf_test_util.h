@@ -1,12 +1,17 @@
 // Helpers for the glTF loader tests: a builder for small glTF documents with one binary buffer
-// (written as a base64 data URI or a GLB chunk), a temporary directory and message matchers.
+// (written as a base64 data URI or a GLB chunk), a fixture with a temporary directory, and
+// message matchers.
 #pragma once
 
 #include "lpe/diagnostic.h"
+#include "render/gltf_loader.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -211,5 +216,78 @@ inline std::vector<Diagnostic> containing(const std::vector<Diagnostic>& diagnos
     }
     return found;
 }
+
+inline constexpr float kEps = 1e-5f;
+
+#define EXPECT_VEC3(v, ex, ey, ez)      \
+    do {                                \
+        EXPECT_NEAR((v).x, (ex), kEps); \
+        EXPECT_NEAR((v).y, (ey), kEps); \
+        EXPECT_NEAR((v).z, (ez), kEps); \
+    } while (0)
+
+#define EXPECT_RGB(c, er, eg, eb)       \
+    do {                                \
+        EXPECT_NEAR((c).r, (er), kEps); \
+        EXPECT_NEAR((c).g, (eg), kEps); \
+        EXPECT_NEAR((c).b, (eb), kEps); \
+    } while (0)
+
+inline float srgb_to_linear(float v) {
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+/// Each test gets its own directory for the files it writes, removed afterwards.
+class GltfLoaderTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = std::filesystem::path(::testing::TempDir())
+                / ("lpe_gltf_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+        std::filesystem::remove_all(m_dir);
+        std::filesystem::create_directories(m_dir);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        std::filesystem::remove_all(m_dir, ec);
+    }
+
+    std::string path(const std::string& name = "scene.gltf") const {
+        return (m_dir / name).string();
+    }
+    std::string write(const json& doc, const std::string& name = "scene.gltf") const {
+        write_text(path(name), doc.dump(2));
+        return path(name);
+    }
+    Expected<Scene> load(const json& doc, const LoadOptions& options = {}) const {
+        return load_gltf(write(doc), options);
+    }
+
+    /// A triangle at node 0 (with `node`'s fields) and a camera at node 1.
+    static GltfBuilder triangle_scene(json node = json::object()) {
+        GltfBuilder b;
+        node["mesh"] = b.add_triangle();
+        b.add_node(node);
+        b.add_node({{"camera", b.add_camera()}});
+        return b;
+    }
+
+    void write_image(const std::string& name,
+                     int width,
+                     int height,
+                     int channels,
+                     const std::vector<float>& pixels,
+                     OIIO::TypeDesc format) const {
+        auto out = OIIO::ImageOutput::create(path(name));
+        ASSERT_TRUE(out) << OIIO::geterror();
+        OIIO::ImageSpec spec(width, height, channels, format);
+        spec.attribute("oiio:UnassociatedAlpha", 1);  // write the values as given
+        ASSERT_TRUE(out->open(path(name), spec)) << out->geterror();
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data())) << out->geterror();
+        out->close();
+    }
+
+    std::filesystem::path m_dir;
+};
 
 }  // namespace lpe::render::test

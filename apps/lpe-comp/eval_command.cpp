@@ -1,0 +1,164 @@
+// lpe-comp eval LOG --aov NAME=EXPR... -o layers.exr: AOVs from a path log, without a re-render,
+// each certified exact or reported with the share of its energy that is ambiguous.
+#include "commands.h"
+#include "report.h"
+
+#include "comp/layers_exr.h"
+#include "lpe/automaton.h"
+#include "lpe/path_log.h"
+
+#include <iomanip>
+#include <iostream>
+
+namespace lpe::app {
+
+namespace {
+
+struct EvalArgs {
+    std::string log;
+    std::vector<std::string> aovs;
+    std::vector<std::string> presets;
+    std::string aov_file;
+    std::string output;
+    bool require_exact = false;
+    bool ambiguous_layers = false;
+    bool half = false;
+};
+
+double total_luminance(const std::vector<LogValue>& image) {
+    double sum = 0;
+    for (const LogValue& v : image) {
+        sum += 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
+    }
+    return sum;
+}
+
+int run_eval(const EvalArgs& args, const GlobalOptions& options) {
+    // The AOVs, from the file, the flags and the presets, in that order.
+    std::vector<NamedExpression> named;
+    if (!args.aov_file.empty()) {
+        std::optional<std::vector<NamedExpression>> from_file = read_aov_file(args.aov_file);
+        if (!from_file) {
+            return kExitUsage;
+        }
+        named = std::move(*from_file);
+    }
+    std::vector<std::string> arguments = args.aovs;
+    arguments.insert(arguments.end(), args.presets.begin(), args.presets.end());
+    for (const std::string& argument : arguments) {
+        std::optional<NamedExpression> aov = parse_aov_argument(argument);
+        if (!aov) {
+            return kExitUsage;
+        }
+        named.push_back(std::move(*aov));
+    }
+    if (named.empty()) {
+        std::cerr
+            << "lpe-comp: error: eval needs --aov NAME=EXPR, --preset NAME or --aov-file FILE\n";
+        return kExitUsage;
+    }
+    for (std::size_t i = 0; i < named.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+            if (named[i].name == named[j].name) {
+                std::cerr << "lpe-comp: error: the layer name '" << named[i].name
+                          << "' is used twice\n";
+                return kExitUsage;
+            }
+        }
+    }
+    Expected<PathLog> log = read_path_log(args.log);
+    if (!log) {
+        print_diagnostics("", "", log.errors());
+        return kExitUsage;
+    }
+
+    const std::vector<LogValue> beauty = log_beauty(*log);
+    const double beauty_luminance = total_luminance(beauty);
+    std::vector<comp::Layer> layers;
+    std::vector<LogAov> results;
+    for (NamedExpression& aov : named) {
+        const std::string source = aov.expression.source;
+        Expected<CompiledExpression> compiled =
+            CompiledExpression::compile(std::move(aov.expression), state_limit(options.max_states));
+        if (!compiled) {
+            print_diagnostics("--aov " + aov.name, source, compiled.errors());
+            return kExitUsage;
+        }
+        results.push_back(evaluate_log(*log, *compiled));
+        layers.push_back({aov.name, source, results.back().image});
+        if (args.ambiguous_layers && !results.back().exact()) {
+            layers.push_back(
+                {aov.name + "_ambiguous", "ambiguous part of " + source, results.back().ambiguous});
+        }
+    }
+
+    // The report: one line per AOV.
+    bool all_exact = true;
+    if (options.json) {
+        std::cout << "{\"log\": " << json_string(args.log) << ", \"aovs\": [";
+    }
+    for (std::size_t i = 0; i < named.size(); ++i) {
+        const LogAov& r = results[i];
+        all_exact = all_exact && r.exact();
+        const double of_aov = r.luminance + r.ambiguous_luminance > 0
+                                  ? r.ambiguous_luminance / (r.luminance + r.ambiguous_luminance)
+                                  : 0.0;
+        const double of_beauty =
+            beauty_luminance > 0 ? r.ambiguous_luminance / beauty_luminance : 0.0;
+        if (options.json) {
+            std::cout << (i ? ", " : "") << "{\"name\": " << json_string(named[i].name)
+                      << ", \"expression\": " << json_string(layers[i].expression)
+                      << ", \"exact\": " << (r.exact() ? "true" : "false")
+                      << ", \"ambiguous_keys\": " << r.ambiguous_keys
+                      << ", \"ambiguous_fraction_of_aov\": " << of_aov
+                      << ", \"ambiguous_fraction_of_beauty\": " << of_beauty << "}";
+        } else if (r.exact()) {
+            std::cout << "  " << std::left << std::setw(24) << named[i].name << " exact\n";
+        } else {
+            std::cout << "  " << std::left << std::setw(24) << named[i].name
+                      << " ambiguous: " << std::setprecision(3) << 100 * of_aov
+                      << "% of the layer, " << 100 * of_beauty << "% of the beauty ("
+                      << r.ambiguous_keys << " keys)\n";
+        }
+    }
+    if (options.json) {
+        std::cout << "]}\n";
+    }
+    if (args.require_exact && !all_exact) {
+        std::cerr << "lpe-comp: error: --require-exact: some layers are ambiguous in this log; "
+                     "render with a "
+                     "larger --log-prefix, or use a render-time --aov in lpe-render\n";
+        return kExitFailure;
+    }
+    if (!args.output.empty()) {
+        const std::vector<Diagnostic> errors =
+            comp::write_layers_exr(args.output, log->info, beauty, log->alpha, layers, args.half);
+        if (!errors.empty()) {
+            print_diagnostics("", "", errors);
+            return kExitFailure;
+        }
+    }
+    return kExitSuccess;
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, const GlobalOptions& options, int& exit_code) {
+    auto args = std::make_shared<EvalArgs>();
+    CLI::App* sub =
+        app.add_subcommand("eval", "Evaluate AOVs from a path log into a multi-layer EXR");
+    sub->add_option("log", args->log, "Path log written by lpe-render --log")->required();
+    sub->add_option("--aov", args->aovs, "A layer: NAME=EXPR, or a preset name (repeatable)");
+    sub->add_option("--preset", args->presets, "A layer from a preset (repeatable)");
+    sub->add_option("--aov-file", args->aov_file,
+                    "Layers from a file: one 'NAME = EXPR' or preset per line");
+    sub->add_option("-o,--output", args->output, "The layers EXR to write");
+    sub->add_flag("--require-exact", args->require_exact,
+                  "Fail when a layer is not certified exact");
+    sub->add_flag("--ambiguous-layers", args->ambiguous_layers,
+                  "Also write NAME_ambiguous for inexact layers");
+    sub->add_flag("--half", args->half, "Write half-float channels");
+    sub->callback([args, &options, &exit_code] { exit_code = run_eval(*args, options); });
+}
+
+}  // namespace lpe::app

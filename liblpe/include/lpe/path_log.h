@@ -1,0 +1,109 @@
+// The path log: for every pixel of a render, the summed RGB of each distinct path key, with the
+// tables that give the keys meaning. Written by lpe-render --log, read by lpe-comp; the file
+// format is in docs/pathlog.md.
+#pragma once
+
+#include "lpe/alphabet.h"
+#include "lpe/diagnostic.h"
+#include "lpe/path_key.h"
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace lpe {
+
+/// Scene-linear RGB, as the renderer sums it.
+struct LogValue {
+    float r = 0, g = 0, b = 0;
+};
+
+/// What a log describes: the shot, the render settings and the vertex kinds.
+struct PathLogInfo {
+    int width = 0, height = 0;           ///< the full frame
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< the rendered window [x0, x1) x [y0, y1)
+    int sample_begin = 0, sample_end = 0;
+    int prefix_length = 0;  ///< K: scattering vertices kept exactly at the start of a key
+    int max_depth = 0;
+    std::uint64_t seed = 0;
+    std::string integrator;
+    std::string scene;
+    KindId camera = 0;
+    VertexKindTable kinds;
+
+    int samples() const { return sample_end - sample_begin; }
+    int window_width() const { return x1 - x0; }
+    int window_height() const { return y1 - y0; }
+    std::size_t window_pixels() const { return std::size_t(x1 - x0) * std::size_t(y1 - y0); }
+};
+
+/// A whole log in memory. Pixels of the window in row order; pixel p's entries are
+/// [offsets[p], offsets[p + 1]).
+struct PathLog {
+    PathLogInfo info;
+    std::vector<PathKey> keys;
+    std::vector<std::uint64_t> offsets;  ///< window_pixels() + 1
+    std::vector<std::uint32_t> entry_keys;
+    std::vector<LogValue> entry_values;  ///< sums over the samples
+    std::vector<float> alpha;            ///< per pixel: sum of camera-ray coverage
+};
+
+/// Accumulates one tile of a render: per pixel, contributions summed by key. Keys are interned
+/// per tile; assemble_log() maps them to the log's table. One builder per thread.
+class PathLogTile {
+public:
+    PathLogTile(int x0, int y0, int x1, int y1);
+
+    /// Adds a contribution of pixel (x, y) with the signature C scattering[0..n) emitter.
+    void add(int x,
+             int y,
+             const KindId* scattering,
+             std::size_t n,
+             KindId emitter,
+             int k,
+             LogValue value);
+    void add_alpha(int x, int y, float coverage);
+
+    int x0, y0, x1, y1;
+    std::vector<std::string> keys;  ///< encoded, tile-local ids
+    /// Per pixel of the tile (row order): (local key id, sum), in first-seen order.
+    std::vector<std::vector<std::pair<std::uint32_t, LogValue>>> pixels;
+    std::vector<float> alpha;
+
+private:
+    std::unordered_map<std::string, std::uint32_t> m_ids;
+    std::string m_scratch;
+};
+
+/// Builds the log from tiles given in a fixed order (key ids by first appearance in that
+/// order, so the log is the same for any thread count).
+PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles);
+
+/// Writes the log (temporary file, then rename). Returns the errors, empty on success.
+std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& path);
+/// Reads and validates a log: any truncation, corruption or inconsistency is an error naming
+/// what is wrong and where.
+Expected<PathLog> read_path_log(const std::string& path);
+
+/// Combines logs of the same shot rendered with disjoint sample ranges (same window) or
+/// disjoint windows (same samples) into the log a single render would have written. Refuses
+/// logs of different shots, settings or kind tables with a message naming the difference.
+Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs);
+
+/// One AOV evaluated from a log: the certainly matching energy per pixel, and what is ambiguous.
+struct LogAov {
+    std::vector<LogValue> image;      ///< per window pixel, sums over the samples
+    std::vector<LogValue> ambiguous;  ///< energy of keys the expression is unsure about
+    double luminance = 0;             ///< total luminance of `image`
+    double ambiguous_luminance = 0;   ///< total luminance of `ambiguous`
+    std::size_t ambiguous_keys = 0;
+    bool exact() const { return ambiguous_keys == 0; }
+};
+
+/// Evaluates a compiled expression over every entry of the log.
+LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression);
+/// The beauty: every entry, per window pixel.
+std::vector<LogValue> log_beauty(const PathLog& log);
+
+}  // namespace lpe

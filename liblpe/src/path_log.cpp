@@ -1,0 +1,304 @@
+// Building path logs from render tiles, merging logs, and evaluating expressions over them.
+#include "lpe/path_log.h"
+
+#include "lpe/path_notation.h"
+
+#include <algorithm>
+#include <map>
+
+namespace lpe {
+
+PathLogTile::PathLogTile(int x0_, int y0_, int x1_, int y1_)
+    : x0(x0_),
+      y0(y0_),
+      x1(x1_),
+      y1(y1_),
+      pixels(std::size_t(x1_ - x0_) * std::size_t(y1_ - y0_)),
+      alpha(pixels.size(), 0.0f) {}
+
+void PathLogTile::add(
+    int x, int y, const KindId* scattering, std::size_t n, KindId emitter, int k, LogValue value) {
+    m_scratch = encode_key(make_key(scattering, n, emitter, k));
+    auto [it, inserted] = m_ids.try_emplace(m_scratch, std::uint32_t(keys.size()));
+    if (inserted) {
+        keys.push_back(m_scratch);
+    }
+    auto& entries = pixels[std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0)];
+    // Pixels hold tens of keys: a linear scan beats a map here.
+    for (auto& [id, sum] : entries) {
+        if (id == it->second) {
+            sum.r += value.r, sum.g += value.g, sum.b += value.b;
+            return;
+        }
+    }
+    entries.emplace_back(it->second, value);
+}
+
+void PathLogTile::add_alpha(int x, int y, float coverage) {
+    alpha[std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0)] += coverage;
+}
+
+PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
+    PathLog log;
+    log.info = std::move(info);
+    const std::size_t width = std::size_t(log.info.window_width());
+    const std::size_t pixels = log.info.window_pixels();
+    std::unordered_map<std::string, std::uint32_t> ids;
+    std::vector<std::string> encoded;
+    // Map each tile's local ids to global ids, in tile order.
+    std::vector<std::vector<std::uint32_t>> global(tiles.size());
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+        for (const std::string& key : tiles[t].keys) {
+            auto [it, inserted] = ids.try_emplace(key, std::uint32_t(encoded.size()));
+            if (inserted) {
+                encoded.push_back(key);
+            }
+            global[t].push_back(it->second);
+        }
+    }
+    for (const std::string& key : encoded) {
+        PathKey decoded;
+        decode_key(key, decoded);
+        log.keys.push_back(std::move(decoded));
+    }
+    // Scatter tile pixels into window order.
+    std::vector<const std::vector<std::pair<std::uint32_t, LogValue>>*> by_pixel(pixels, nullptr);
+    std::vector<std::size_t> tile_of(pixels, 0);
+    log.alpha.assign(pixels, 0.0f);
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+        const PathLogTile& tile = tiles[t];
+        for (int y = tile.y0; y < tile.y1; ++y) {
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const std::size_t local = std::size_t(y - tile.y0) * std::size_t(tile.x1 - tile.x0)
+                                          + std::size_t(x - tile.x0);
+                const std::size_t p =
+                    std::size_t(y - log.info.y0) * width + std::size_t(x - log.info.x0);
+                by_pixel[p] = &tile.pixels[local];
+                tile_of[p] = t;
+                log.alpha[p] = tile.alpha[local];
+            }
+        }
+    }
+    log.offsets.assign(pixels + 1, 0);
+    for (std::size_t p = 0; p < pixels; ++p) {
+        log.offsets[p] = log.entry_keys.size();
+        if (by_pixel[p] == nullptr) {
+            continue;
+        }
+        for (const auto& [local, value] : *by_pixel[p]) {
+            log.entry_keys.push_back(global[tile_of[p]][local]);
+            log.entry_values.push_back(value);
+        }
+    }
+    log.offsets[pixels] = log.entry_keys.size();
+    return log;
+}
+
+std::vector<LogValue> log_beauty(const PathLog& log) {
+    std::vector<LogValue> image(log.info.window_pixels());
+    for (std::size_t p = 0; p < image.size(); ++p) {
+        for (std::uint64_t e = log.offsets[p]; e < log.offsets[p + 1]; ++e) {
+            image[p].r += log.entry_values[e].r;
+            image[p].g += log.entry_values[e].g;
+            image[p].b += log.entry_values[e].b;
+        }
+    }
+    return image;
+}
+
+namespace {
+
+double luminance(const LogValue& v) {
+    return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
+}
+
+}  // namespace
+
+LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression) {
+    // One verdict per key, then one pass over the entries.
+    const KindDfa dfa = expression.bind(log.info.kinds);
+    KeyEvaluator evaluator(dfa, log.info.camera);
+    std::vector<Verdict> verdicts;
+    verdicts.reserve(log.keys.size());
+    LogAov aov;
+    for (const PathKey& key : log.keys) {
+        verdicts.push_back(evaluator.verdict(key));
+    }
+    std::vector<bool> counted(log.keys.size(), false);
+    const std::size_t pixels = log.info.window_pixels();
+    aov.image.assign(pixels, LogValue{});
+    aov.ambiguous.assign(pixels, LogValue{});
+    for (std::size_t p = 0; p < pixels; ++p) {
+        for (std::uint64_t e = log.offsets[p]; e < log.offsets[p + 1]; ++e) {
+            const std::uint32_t key = log.entry_keys[e];
+            const LogValue& v = log.entry_values[e];
+            if (verdicts[key] == Verdict::Yes) {
+                aov.image[p].r += v.r, aov.image[p].g += v.g, aov.image[p].b += v.b;
+                aov.luminance += luminance(v);
+            } else if (verdicts[key] == Verdict::Ambiguous) {
+                aov.ambiguous[p].r += v.r, aov.ambiguous[p].g += v.g, aov.ambiguous[p].b += v.b;
+                aov.ambiguous_luminance += luminance(v);
+                if (!counted[key]) {
+                    counted[key] = true;
+                    ++aov.ambiguous_keys;
+                }
+            }
+        }
+    }
+    return aov;
+}
+
+namespace {
+
+// The fields two logs of one shot must share, as (name, value) for a message naming the first
+// difference.
+std::vector<std::pair<std::string, std::string>> shot_fields(const PathLogInfo& i) {
+    std::string kinds;
+    for (const Vertex& v : i.kinds.kinds()) {
+        kinds += format_vertex(v) + " ";
+    }
+    return {{"scene", i.scene},
+            {"resolution", std::to_string(i.width) + "x" + std::to_string(i.height)},
+            {"prefix length K", std::to_string(i.prefix_length)},
+            {"max depth", std::to_string(i.max_depth)},
+            {"integrator", i.integrator},
+            {"seed", std::to_string(i.seed)},
+            {"vertex kinds", kinds},
+            {"camera kind", std::to_string(i.camera)}};
+}
+
+Diagnostic merge_error(std::string message, std::vector<std::string> notes = {}) {
+    return Diagnostic{
+        Severity::Error, ErrorKind::SyntaxError, std::move(message), {}, std::move(notes)};
+}
+
+}  // namespace
+
+Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs) {
+    if (logs.empty()) {
+        return merge_error("nothing to merge");
+    }
+    const PathLogInfo& first = logs.front().info;
+    const auto reference = shot_fields(first);
+    for (std::size_t i = 1; i < logs.size(); ++i) {
+        const auto fields = shot_fields(logs[i].info);
+        for (std::size_t f = 0; f < fields.size(); ++f) {
+            if (fields[f].second != reference[f].second) {
+                return merge_error("log " + std::to_string(i + 1) + " is of another shot: its "
+                                       + fields[f].first + " differs from log 1's",
+                                   {"log 1: " + reference[f].second,
+                                    "log " + std::to_string(i + 1) + ": " + fields[f].second});
+            }
+        }
+    }
+    const bool same_window = std::all_of(logs.begin(), logs.end(), [&](const PathLog& l) {
+        return l.info.x0 == first.x0 && l.info.y0 == first.y0 && l.info.x1 == first.x1
+               && l.info.y1 == first.y1;
+    });
+    const bool same_samples = std::all_of(logs.begin(), logs.end(), [&](const PathLog& l) {
+        return l.info.sample_begin == first.sample_begin && l.info.sample_end == first.sample_end;
+    });
+    PathLogInfo info = first;
+    if (same_window && logs.size() > 1) {
+        // Sample ranges: disjoint, and together one contiguous range.
+        std::vector<std::pair<int, int>> ranges;
+        for (const PathLog& l : logs) {
+            ranges.emplace_back(l.info.sample_begin, l.info.sample_end);
+        }
+        std::sort(ranges.begin(), ranges.end());
+        for (std::size_t i = 1; i < ranges.size(); ++i) {
+            if (ranges[i].first != ranges[i - 1].second) {
+                return merge_error(
+                    "the sample ranges " + std::to_string(ranges[i - 1].first) + ":"
+                    + std::to_string(ranges[i - 1].second) + " and "
+                    + std::to_string(ranges[i].first) + ":" + std::to_string(ranges[i].second)
+                    + (ranges[i].first < ranges[i - 1].second ? " overlap" : " leave a gap"));
+            }
+        }
+        info.sample_begin = ranges.front().first;
+        info.sample_end = ranges.back().second;
+    } else if (same_samples) {
+        // Windows: disjoint, and together one rectangle.
+        info.x0 = first.x0, info.y0 = first.y0, info.x1 = first.x1, info.y1 = first.y1;
+        std::size_t area = 0;
+        for (const PathLog& l : logs) {
+            info.x0 = std::min(info.x0, l.info.x0), info.y0 = std::min(info.y0, l.info.y0);
+            info.x1 = std::max(info.x1, l.info.x1), info.y1 = std::max(info.y1, l.info.y1);
+            area += l.info.window_pixels();
+        }
+        for (std::size_t i = 0; i < logs.size(); ++i) {
+            for (std::size_t j = i + 1; j < logs.size(); ++j) {
+                const PathLogInfo &a = logs[i].info, &b = logs[j].info;
+                if (a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) {
+                    return merge_error("the windows of logs " + std::to_string(i + 1) + " and "
+                                       + std::to_string(j + 1) + " overlap");
+                }
+            }
+        }
+        if (area != info.window_pixels()) {
+            return merge_error("the windows do not tile a rectangle: they cover "
+                               + std::to_string(area) + " of the "
+                               + std::to_string(info.window_pixels()) + " pixels around them");
+        }
+    } else {
+        return merge_error("the logs differ in both sample range and window",
+                           {"merge sample ranges of one window, or windows of one sample range, "
+                            "one step at a time"});
+    }
+
+    // Sum entries by key per pixel of the merged window, keys in first-seen order.
+    std::map<std::string, std::uint32_t> ids;
+    std::vector<std::string> encoded;
+    const std::size_t width = std::size_t(info.window_width());
+    std::vector<std::vector<std::pair<std::uint32_t, LogValue>>> pixels(info.window_pixels());
+    std::vector<float> alpha(info.window_pixels(), 0.0f);
+    for (const PathLog& l : logs) {
+        std::vector<std::uint32_t> remap;
+        for (const PathKey& key : l.keys) {
+            const std::string bytes = encode_key(key);
+            auto [it, inserted] = ids.try_emplace(bytes, std::uint32_t(encoded.size()));
+            if (inserted) {
+                encoded.push_back(bytes);
+            }
+            remap.push_back(it->second);
+        }
+        const std::size_t lw = std::size_t(l.info.window_width());
+        for (std::size_t p = 0; p < l.info.window_pixels(); ++p) {
+            const std::size_t x = std::size_t(l.info.x0 - info.x0) + p % lw;
+            const std::size_t y = std::size_t(l.info.y0 - info.y0) + p / lw;
+            auto& entries = pixels[y * width + x];
+            alpha[y * width + x] += l.alpha[p];
+            for (std::uint64_t e = l.offsets[p]; e < l.offsets[p + 1]; ++e) {
+                const std::uint32_t id = remap[l.entry_keys[e]];
+                const LogValue& v = l.entry_values[e];
+                auto found = std::find_if(entries.begin(), entries.end(),
+                                          [&](const auto& entry) { return entry.first == id; });
+                if (found == entries.end()) {
+                    entries.emplace_back(id, v);
+                } else {
+                    found->second.r += v.r, found->second.g += v.g, found->second.b += v.b;
+                }
+            }
+        }
+    }
+    PathLog merged;
+    merged.info = std::move(info);
+    for (const std::string& bytes : encoded) {
+        PathKey key;
+        decode_key(bytes, key);
+        merged.keys.push_back(std::move(key));
+    }
+    merged.alpha = std::move(alpha);
+    merged.offsets.assign(pixels.size() + 1, 0);
+    for (std::size_t p = 0; p < pixels.size(); ++p) {
+        merged.offsets[p] = merged.entry_keys.size();
+        for (const auto& [id, v] : pixels[p]) {
+            merged.entry_keys.push_back(id);
+            merged.entry_values.push_back(v);
+        }
+    }
+    merged.offsets[pixels.size()] = merged.entry_keys.size();
+    return merged;
+}
+
+}  // namespace lpe
