@@ -12,6 +12,20 @@ if(LPE_BUILD_BENCH)
 
     lpe_add_bench(compile_bench)
     lpe_add_bench(trie_bench)
+
+    # render_bench counts the renderer's rays without touching librender: --wrap sends every
+    # rtcIntersect1/rtcOccluded1 call of the statically linked librender through
+    # __wrap_rtcIntersect1/__wrap_rtcOccluded1 in render_bench.cpp, which count and forward.
+    lpe_add_bench(render_bench)
+    target_link_libraries(render_bench PRIVATE lpe::render embree)
+    target_compile_definitions(render_bench PRIVATE LPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_options(render_bench PRIVATE
+        "LINKER:--wrap=rtcIntersect1" "LINKER:--wrap=rtcOccluded1")
+    get_target_property(lpe_render_type lpe_render TYPE)
+    if(NOT lpe_render_type STREQUAL "STATIC_LIBRARY")
+        message(WARNING "render_bench counts rays only when lpe_render is a static library; "
+                        "its ray counters will report an error")
+    endif()
 endif()
 
 if(LPE_FUZZ)
@@ -38,3 +52,4 @@ if(LPE_FUZZ)
     target_link_options(parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(parser_fuzz PRIVATE lpe::lpe lpe_warnings)
 endif()
+add_subdirectory(log_size)

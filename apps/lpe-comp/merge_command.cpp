@@ -27,7 +27,7 @@ int run_merge(const MergeArgs& args) {
     }
     Expected<PathLog> merged = merge_path_logs(logs);
     if (!merged) {
-        print_diagnostics("merge", "", merged.errors());
+        print_diagnostics("", "", merged.errors());
         return kExitUsage;
     }
     const std::vector<Diagnostic> errors = write_path_log(*merged, args.output);

@@ -20,49 +20,6 @@ namespace {
 // Small enough that the worst inputs fail fast with TooManyStates instead of timing out.
 constexpr std::size_t kFuzzMaxStates = 2000;
 
-// Whether the environment variable `name` holds a comma-separated list containing `word`.
-bool env_lists(const char* name, std::string_view word) {
-    const char* value = std::getenv(name);
-    std::string_view list = value != nullptr ? value : "";
-    while (!list.empty()) {
-        const std::size_t comma = list.find(',');
-        if (list.substr(0, comma) == word) {
-            return true;
-        }
-        list = comma == std::string_view::npos ? "" : list.substr(comma + 1);
-    }
-    return false;
-}
-
-// LPE_FUZZ_SKIP, a comma-separated list, steps around known bugs (findings/README.md) so that a
-// long run can look for others:
-//   continuation-byte  format_diagnostic on a line that starts with a UTF-8 continuation byte
-//   nested-set         an explicit form that nests a set of events inside a set
-//   deep-nesting       an explicit form that nests deeper than the parser allows (^^^...C)
-//   unstable-explicit  an explicit form whose own explicit form differs
-bool skip_formatting(std::string_view source) {
-    static const bool skip = env_lists("LPE_FUZZ_SKIP", "continuation-byte");
-    if (!skip) {
-        return false;
-    }
-    for (std::size_t i = 0; i < source.size(); ++i) {
-        const bool line_start = i == 0 || source[i - 1] == '\n';
-        if (line_start && (static_cast<unsigned char>(source[i]) & 0xC0) == 0x80) {
-            return true;
-        }
-    }
-    return false;
-}
-
-bool skip_reparse_error(const lpe::Diagnostic& error) {
-    static const bool nested_set = env_lists("LPE_FUZZ_SKIP", "nested-set");
-    static const bool deep_nesting = env_lists("LPE_FUZZ_SKIP", "deep-nesting");
-    const bool has_nested = error.message.find("nested") != std::string::npos;
-    const bool has_deeper = error.message.find("nests deeper") != std::string::npos;
-    return (nested_set && error.kind == lpe::ErrorKind::BadSet && has_nested)
-           || (deep_nesting && error.kind == lpe::ErrorKind::SyntaxError && has_deeper);
-}
-
 [[noreturn]] void fail(const char* what, std::string_view source, const std::string& detail) {
     std::fprintf(stderr, "parser_fuzz: %s\n  input: %.*s\n  %s\n", what, int(source.size()),
                  source.data(), detail.c_str());
@@ -71,9 +28,6 @@ bool skip_reparse_error(const lpe::Diagnostic& error) {
 
 // Every diagnostic must format, whatever its span.
 void format_all(std::string_view source, const std::vector<lpe::Diagnostic>& diagnostics) {
-    if (skip_formatting(source)) {
-        return;
-    }
     for (const lpe::Diagnostic& d : diagnostics) {
         const std::string text = lpe::format_diagnostic("fuzz", source, d);
         if (text.empty()) {
@@ -94,18 +48,14 @@ void check_expression(std::string_view source) {
     // same text.
     const std::string explicit_form = lpe::to_explicit_string(parsed->root);
     lpe::Expected<lpe::Expression> reparsed = lpe::parse_expression(explicit_form);
-    if (!reparsed && !skip_reparse_error(reparsed.errors().front())) {
+    if (!reparsed) {
         fail("the explicit form does not parse", source,
              explicit_form + "\n"
                  + lpe::format_diagnostic("explicit", explicit_form, reparsed.errors().front()));
     }
-    static const bool skip_unstable = env_lists("LPE_FUZZ_SKIP", "unstable-explicit");
-    if (reparsed && !skip_unstable) {
-        const std::string explicit_again = lpe::to_explicit_string(reparsed->root);
-        if (explicit_again != explicit_form) {
-            fail("the explicit form is not stable", source,
-                 explicit_form + "\n  " + explicit_again);
-        }
+    const std::string explicit_again = lpe::to_explicit_string(reparsed->root);
+    if (explicit_again != explicit_form) {
+        fail("the explicit form is not stable", source, explicit_form + "\n  " + explicit_again);
     }
 
     lpe::Expected<lpe::CompiledExpression> compiled =

@@ -39,6 +39,10 @@ std::string_view error_kind_name(ErrorKind kind) {
             return "unknown name";
         case ErrorKind::NeverMatches:
             return "never matches";
+        case ErrorKind::BadFile:
+            return "bad file";
+        case ErrorKind::Mismatch:
+            return "mismatch";
     }
     return "error";
 }

@@ -169,7 +169,7 @@ std::vector<std::pair<std::string, std::string>> shot_fields(const PathLogInfo& 
 
 Diagnostic merge_error(std::string message, std::vector<std::string> notes = {}) {
     return Diagnostic{
-        Severity::Error, ErrorKind::SyntaxError, std::move(message), {}, std::move(notes)};
+        Severity::Error, ErrorKind::Mismatch, std::move(message), {}, std::move(notes)};
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ Diagnostic log_error(const std::string& path,
                      const std::string& message,
                      std::vector<std::string> notes = {}) {
     return Diagnostic{
-        Severity::Error, ErrorKind::SyntaxError, path + ": " + message, {}, std::move(notes)};
+        Severity::Error, ErrorKind::BadFile, path + ": " + message, {}, std::move(notes)};
 }
 
 // Little-endian writers and a bounds-checked reader.

@@ -69,3 +69,47 @@ add_test(NAME cli.render_failure_leaves_output_intact
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_intact.sh $<TARGET_FILE:lpe-render>
                  ${CMAKE_CURRENT_SOURCE_DIR}/inputs/malformed.gltf)
 set_tests_properties(cli.render_failure_leaves_output_intact PROPERTIES LABELS "diagnostics")
+
+# lpe-comp on a path log rendered by the first test (a fixture): eval, info, merge, and the
+# refusals of damaged or mismatched logs.
+set(CORNELL ${PROJECT_SOURCE_DIR}/examples/cornell/cornell.gltf)
+set(PARTITION ${PROJECT_SOURCE_DIR}/examples/beauty_partition/aovs.txt)
+add_test(NAME cli.log_render
+         COMMAND $<TARGET_FILE:lpe-render> ${CORNELL} -o log_render.exr --res 32x32 --spp 8 -q
+                 --log small.lpl --log-prefix 2 --samples 0:8)
+add_test(NAME cli.log_render_more
+         COMMAND $<TARGET_FILE:lpe-render> ${CORNELL} -o log_render_more.exr --res 32x32 -q
+                 --log more.lpl --log-prefix 2 --samples 8:16)
+add_test(NAME cli.log_render_other_k
+         COMMAND $<TARGET_FILE:lpe-render> ${CORNELL} -o log_render_other.exr --res 32x32 -q
+                 --log other_k.lpl --log-prefix 3 --samples 8:16)
+set_tests_properties(cli.log_render cli.log_render_more cli.log_render_other_k
+                     PROPERTIES FIXTURES_SETUP small_log LABELS "diagnostics")
+function(lpe_log_cli_test name status)
+    lpe_cli_test(${name} ${status} ${ARGN})
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED small_log)
+endfunction()
+# Counts and sizes depend on the render, which may differ in the last bits between CPUs: check
+# the report's shape, not its numbers.
+add_test(NAME cli.log_info COMMAND $<TARGET_FILE:lpe-comp> info small.lpl)
+set_tests_properties(cli.log_info PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics"
+    PASS_REGULAR_EXPRESSION "resolution:   32x32.*samples:      0:8 \\(8 per pixel\\).*key prefix:   K = 2.*entries:      [0-9]+; per pixel mean [0-9.]+, p95 [0-9]+, max [0-9]+.*bytes per pixel.*  0  C")
+lpe_log_cli_test(log_eval_partition 0 eval small.lpl --aov-file ${PARTITION} -o small_layers.exr)
+add_test(NAME cli.log_eval_ambiguous
+         COMMAND $<TARGET_FILE:lpe-comp> eval small.lpl "--aov=deep=C.{3}<TS><RD>L" --aov lighting)
+set_tests_properties(cli.log_eval_ambiguous PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics"
+    PASS_REGULAR_EXPRESSION "deep +ambiguous: [0-9.e-]+% of the layer, [0-9.e-]+% of the beauty \\([0-9]+ keys\\).*lighting +exact")
+add_test(NAME cli.log_eval_require_exact
+         COMMAND bash ${EXPECT} 1 "re:--require-exact: some layers are ambiguous in this log"
+                 $<TARGET_FILE:lpe-comp> eval small.lpl "--aov=deep=C.{3}<TS><RD>L" --require-exact)
+set_tests_properties(cli.log_eval_require_exact PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics")
+lpe_log_cli_test(log_eval_bad_expression 2 eval small.lpl "--aov=bad=C<RD")
+lpe_log_cli_test(log_eval_not_a_log 2 eval ${CMAKE_CURRENT_SOURCE_DIR}/inputs/not_a_log.lpl --aov lighting)
+lpe_log_cli_test(log_merge 0 merge small.lpl more.lpl -o merged.lpl)
+lpe_log_cli_test(log_merge_mismatch 2 merge small.lpl other_k.lpl -o never.lpl)
+lpe_log_cli_test(log_merge_overlap 2 merge small.lpl small.lpl -o never.lpl)
+add_test(NAME cli.log_layers_back_to_beauty
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/back_to_beauty.sh small_layers.exr 1e-5
+                 emission lighting gi specular reflection refraction sss)
+set_tests_properties(cli.log_layers_back_to_beauty PROPERTIES FIXTURES_REQUIRED small_log
+                     DEPENDS cli.log_eval_partition LABELS "diagnostics")

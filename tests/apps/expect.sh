@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs a command and checks its exit status and, when a golden file is given, its output:
-#   expect.sh STATUS GOLDEN|- COMMAND [ARGS...]
+#   expect.sh STATUS GOLDEN|re:REGEX|- COMMAND [ARGS...]
+# re:REGEX checks the output against an extended regular expression instead of a file, for
+# output whose numbers depend on a render.
 # The golden file holds "[stdout]", the standard output, "[stderr]", the standard error.
 # LPE_UPDATE_REFS=1 rewrites the golden file instead of comparing.
 set -u
@@ -21,11 +23,18 @@ actual=${actual//$1/$(basename "$1")}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 actual=${actual//$root\//}
 
+if [[ "$golden" == re:* ]]; then
+    if ! grep -Eq -- "${golden#re:}" <<<"$actual"; then
+        echo "output does not match /${golden#re:}/"
+        status_ok=0
+    fi
+    golden=-
+fi
 if [[ "$golden" != "-" && "${LPE_UPDATE_REFS:-}" == "1" ]]; then
     printf '%s\n' "$actual" >"$golden"
     echo "updated $golden"
 fi
-failed=0
+failed=$((1 - ${status_ok:-1}))
 if [[ "$status" != "$expected_status" ]]; then
     echo "exit status $status, expected $expected_status"
     failed=1

@@ -40,6 +40,8 @@ enum class ErrorKind {
     BadPath,             ///< a path in the debug notation that is malformed or not well-formed
     UnknownName,         ///< an unknown preset or AOV name
     NeverMatches,        ///< (warning) an item that can match no vertex
+    BadFile,             ///< a file that cannot be read, or is damaged or inconsistent
+    Mismatch,            ///< inputs that cannot be combined (logs of different shots)
 };
 
 /// A short, stable name for the kind ("unclosed bracket"), printed before the message.
@@ -102,7 +104,8 @@ private:
 ///       note: expected ')' before the end of the expression
 ///
 /// `where` names the input (an option and AOV name, a file); `source` is the text the span
-/// refers to. Long lines are cropped around the caret with "...". No trailing newline.
+/// refers to; an empty `where` prints no position (for whole-file errors).
+/// Long lines are cropped around the caret with "...". No trailing newline.
 std::string format_diagnostic(std::string_view where,
                               std::string_view source,
                               const Diagnostic& diagnostic);

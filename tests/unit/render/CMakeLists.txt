@@ -14,3 +14,4 @@ lpe_add_gtest(integrator_test SOURCES integrator_test.cpp LIBS lpe::render LABEL
 lpe_add_gtest(events_test SOURCES events_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(determinism_test SOURCES determinism_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_test SOURCES path_log_test.cpp LIBS lpe::render LABELS unit)
+lpe_add_gtest(math_test SOURCES math_test.cpp LIBS lpe::render LABELS unit)
