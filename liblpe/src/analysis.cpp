@@ -170,16 +170,49 @@ bool Analyzer::equivalent(std::size_t i, std::size_t j) const {
     return m_languages[i] == m_languages[j];
 }
 
-Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& aovs,
-                                          const Expression& universe,
-                                          std::size_t max_gaps,
-                                          std::size_t max_states) {
+namespace {
+
+Expected<PartitionReport> partition_report(const std::vector<NamedExpression>& aovs,
+                                           const Expected<Analyzer>& analyzer,
+                                           std::size_t max_gaps,
+                                           std::size_t max_states);
+
+std::vector<const Node*> partition_trees(const std::vector<NamedExpression>& aovs,
+                                         const Expression& universe) {
     std::vector<const Node*> trees;
     for (const NamedExpression& aov : aovs) {
         trees.push_back(&aov.expression.root);
     }
     trees.push_back(&universe.root);
-    Expected<Analyzer> analyzer = Analyzer::create(trees, max_states);
+    return trees;
+}
+
+}  // namespace
+
+Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& aovs,
+                                          const Expression& universe,
+                                          std::size_t max_gaps,
+                                          std::size_t max_states) {
+    return partition_report(aovs, Analyzer::create(partition_trees(aovs, universe), max_states),
+                            max_gaps, max_states);
+}
+
+Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& aovs,
+                                          const Expression& universe,
+                                          const VertexKindTable& kinds,
+                                          std::size_t max_gaps,
+                                          std::size_t max_states) {
+    return partition_report(aovs,
+                            Analyzer::create(partition_trees(aovs, universe), kinds, max_states),
+                            max_gaps, max_states);
+}
+
+namespace {
+
+Expected<PartitionReport> partition_report(const std::vector<NamedExpression>& aovs,
+                                           const Expected<Analyzer>& analyzer,
+                                           std::size_t max_gaps,
+                                           std::size_t max_states) {
     if (!analyzer) {
         return analyzer.errors();
     }
@@ -222,6 +255,8 @@ Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& ao
     report.gaps = analyzer->shortest_paths(uncovered, max_gaps);
     return report;
 }
+
+}  // namespace
 
 Expected<EquivalenceResult> compare_expressions(const Expression& first,
                                                 const Expression& second,

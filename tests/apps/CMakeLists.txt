@@ -113,3 +113,12 @@ add_test(NAME cli.log_layers_back_to_beauty
                  emission lighting gi specular reflection refraction sss)
 set_tests_properties(cli.log_layers_back_to_beauty PROPERTIES FIXTURES_REQUIRED small_log
                      DEPENDS cli.log_eval_partition LABELS "diagnostics")
+add_test(NAME cli.log_check_partition
+         COMMAND bash ${EXPECT} 0 "re:overlaps carry 0% of the universe's energy, gaps 0%, undecided keys 0%"
+                 $<TARGET_FILE:lpe-comp> check --log small.lpl --aov-file ${PARTITION})
+add_test(NAME cli.log_check_vray_gaps
+         COMMAND bash ${EXPECT} 1 "re:gaps [0-9.e-]+%, undecided keys 0%"
+                 $<TARGET_FILE:lpe-comp> check --log small.lpl
+                 --aov-file ${PROJECT_SOURCE_DIR}/examples/beauty_partition/vray_render_elements.txt)
+set_tests_properties(cli.log_check_partition cli.log_check_vray_gaps
+                     PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics")

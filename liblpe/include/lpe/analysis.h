@@ -91,6 +91,13 @@ Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& ao
                                           const Expression& universe,
                                           std::size_t max_gaps = 3,
                                           std::size_t max_states = kDefaultMaxStates);
+/// The same, over the vertex kinds of a log instead of everything the renderer could produce:
+/// only what this render can contain counts.
+Expected<PartitionReport> check_partition(const std::vector<NamedExpression>& aovs,
+                                          const Expression& universe,
+                                          const VertexKindTable& kinds,
+                                          std::size_t max_gaps = 3,
+                                          std::size_t max_states = kDefaultMaxStates);
 
 /// Whether two expressions match the same well-formed paths; when not, a path one matches and
 /// the other does not.
