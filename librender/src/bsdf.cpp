@@ -109,7 +109,17 @@ Vertex lobe_vertex(LobeKind lobe, const Material& material) {
 }
 
 bool lobe_is_delta(LobeKind lobe, const Material& material) {
-    return lobe_vertex(lobe, material).scatter == Scatter::Singular;
+    // Called per lobe at every hit: decided from the roughness alone, without building the
+    // vertex (and copying its label) as lobe_vertex() does.
+    switch (lobe) {
+        case LobeKind::Specular:
+        case LobeKind::Transmission:
+            return material.roughness == 0;
+        case LobeKind::Coat:
+            return material.clearcoat_roughness == 0;
+        default:
+            return false;
+    }
 }
 
 AlbedoTables AlbedoTables::compute(const Material& m) {
