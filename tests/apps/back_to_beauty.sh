@@ -11,5 +11,5 @@ shift
 for layer in "$@"; do
     args+=("$file" --ch "R=$layer.R,G=$layer.G,B=$layer.B" --add)
 done
-args+=("$file" --ch R,G,B --fail "$tolerance" --diff)
+args+=("$file" --ch R,G,B --fail "$tolerance" --warn "$tolerance" --diff)
 oiiotool "${args[@]}"
