@@ -167,5 +167,64 @@ TEST(IntegratorTest, WhiteFurnaceNeverGainsEnergy) {
     }
 }
 
+std::shared_ptr<Texture> sky(int width, int height, bool uniform) {
+    auto image = std::make_shared<Texture>();
+    image->width = width;
+    image->height = height;
+    image->channels = 3;
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            // A bright band near the horizon on one side, a dim rest: importance sampling matters.
+            const bool sun = !uniform && y > height / 3 && y < height / 2 && x < width / 8;
+            const float v = uniform ? 1.0f : (sun ? 40.0f : 0.2f);
+            image->texels.insert(image->texels.end(), {v, v, v});
+        }
+    }
+    return image;
+}
+
+// An image environment of constant value 1 is a white furnace too: the importance-sampled
+// image path (its 2-D distribution and solid-angle density) must return exactly the environment.
+TEST(IntegratorTest, ImageEnvironmentFurnace) {
+    Scene scene = furnace(testing::diffuse(1.0f));
+    scene.environment.color = Rgb(0.0f);
+    scene.environment.image = sky(64, 32, true);
+    const RenderedFrame f = render_or_die(scene, furnace_settings(), {});
+    expect_near_mean(f, -1, 1.0, "image furnace");
+}
+
+// With a non-uniform sky, light sampling (importance-sampled image) and BSDF sampling must agree.
+TEST(IntegratorTest, ImageEnvironmentIntegratorsAgree) {
+    Scene scene = furnace(testing::diffuse(0.8f));
+    scene.environment.color = Rgb(0.0f);
+    scene.environment.image = sky(64, 32, false);
+    auto batch_mean = [&](IntegratorKind integrator) {
+        std::vector<double> means;
+        for (int b = 0; b < 8; ++b) {
+            RenderSettings s = furnace_settings();
+            s.width = s.height = 12;
+            s.integrator = integrator;
+            s.sample_begin = b * 32;
+            s.sample_end = (b + 1) * 32;
+            means.push_back(image_mean(render_or_die(scene, s, {}), -1).mean);
+        }
+        double mean = 0, var = 0;
+        for (double v : means) {
+            mean += v / 8;
+        }
+        for (double v : means) {
+            var += (v - mean) * (v - mean) / 7;
+        }
+        return std::pair{mean, std::sqrt(var / 8)};
+    };
+    const auto [mis, mis_se] = batch_mean(IntegratorKind::Mis);
+    const auto [bsdf, bsdf_se] = batch_mean(IntegratorKind::Bsdf);
+    const auto [light, light_se] = batch_mean(IntegratorKind::Light);
+    EXPECT_NEAR(mis, bsdf, kSigmas * std::hypot(mis_se, bsdf_se));
+    EXPECT_NEAR(mis, light, kSigmas * std::hypot(mis_se, light_se));
+    // Importance sampling the sun should beat blind BSDF sampling by a wide margin.
+    EXPECT_LT(light_se, bsdf_se);
+}
+
 }  // namespace
 }  // namespace lpe::render
