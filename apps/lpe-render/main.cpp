@@ -51,7 +51,7 @@ struct Options {
     bool data = false;
     bool quiet = false;
     std::string log;
-    int log_prefix = 4;
+    int log_prefix = 6;  // docs/pathlog.md 4.4: certifies every V-Ray page expression at depth 8
 };
 
 bool parse_pair(const std::string& text, char separator, int& a, int& b) {
