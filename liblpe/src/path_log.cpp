@@ -23,15 +23,16 @@ void PathLogTile::add(
     if (inserted) {
         keys.push_back(m_scratch);
     }
-    auto& entries = pixels[std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0)];
-    // Pixels hold tens of keys: a linear scan beats a map here.
-    for (auto& [id, sum] : entries) {
-        if (id == it->second) {
-            sum.r += value.r, sum.g += value.g, sum.b += value.b;
-            return;
-        }
+    const std::size_t pixel = std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0);
+    auto& entries = pixels[pixel];
+    const std::uint64_t slot = (std::uint64_t(pixel) << 32) | it->second;
+    auto [entry, added] = m_entry_of.try_emplace(slot, std::uint32_t(entries.size()));
+    if (added) {
+        entries.emplace_back(it->second, value);
+        return;
     }
-    entries.emplace_back(it->second, value);
+    LogValue& sum = entries[entry->second].second;
+    sum.r += value.r, sum.g += value.g, sum.b += value.b;
 }
 
 void PathLogTile::add_alpha(int x, int y, float coverage) {

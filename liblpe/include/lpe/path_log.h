@@ -73,6 +73,9 @@ public:
 
 private:
     std::unordered_map<std::string, std::uint32_t> m_ids;
+    /// (pixel << 32 | key) -> position in that pixel's entries: pixels hold hundreds of keys at
+    /// high sample counts, too many for a linear scan.
+    std::unordered_map<std::uint64_t, std::uint32_t> m_entry_of;
     std::string m_scratch;
 };
 
