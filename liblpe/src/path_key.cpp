@@ -45,6 +45,12 @@ bool get16(std::string_view in, std::size_t& at, std::uint32_t& v) {
 // middle length, last + 1 (0: exact), emitter.
 std::string encode_key(const PathKey& key) {
     std::string out;
+    encode_key(key, out);
+    return out;
+}
+
+void encode_key(const PathKey& key, std::string& out) {
+    out.clear();
     put16(out, std::uint32_t(key.prefix.size()));
     for (KindId k : key.prefix) {
         put16(out, k);
@@ -56,7 +62,38 @@ std::string encode_key(const PathKey& key) {
     put16(out, key.middle_length);
     put16(out, std::uint32_t(key.last + 1));
     put16(out, key.emitter);
-    return out;
+}
+
+void encode_signature_key(const KindId* scattering,
+                          std::size_t n,
+                          KindId emitter,
+                          int k,
+                          std::vector<KindId>& scratch,
+                          std::string& out) {
+    out.clear();
+    const auto prefix = std::size_t(std::max(k, 0));
+    const bool exact = n <= prefix + 1;
+    const std::size_t kept = exact ? n : prefix;
+    put16(out, std::uint32_t(kept));
+    for (std::size_t i = 0; i < kept; ++i) {
+        put16(out, scattering[i]);
+    }
+    if (exact) {
+        put16(out, 0);  // no middle
+        put16(out, 0);  // middle length
+        put16(out, 0);  // no last vertex
+    } else {
+        scratch.assign(scattering + prefix, scattering + n - 1);
+        std::sort(scratch.begin(), scratch.end());
+        scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+        put16(out, std::uint32_t(scratch.size()));
+        for (KindId kind : scratch) {
+            put16(out, kind);
+        }
+        put16(out, std::uint32_t(n - 1 - prefix));
+        put16(out, std::uint32_t(scattering[n - 1]) + 1);
+    }
+    put16(out, emitter);
 }
 
 bool decode_key(std::string_view bytes, PathKey& key) {

@@ -18,20 +18,27 @@ PathLogTile::PathLogTile(int x0_, int y0_, int x1_, int y1_)
 
 void PathLogTile::add(
     int x, int y, const KindId* scattering, std::size_t n, KindId emitter, int k, LogValue value) {
-    m_scratch = encode_key(make_key(scattering, n, emitter, k));
+    encode_signature_key(scattering, n, emitter, k, m_middle, m_scratch);
     auto [it, inserted] = m_ids.try_emplace(m_scratch, std::uint32_t(keys.size()));
     if (inserted) {
         keys.push_back(m_scratch);
     }
     const std::size_t pixel = std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0);
+    LPE_CHECK(pixel >= m_current_pixel);
+    m_current_pixel = pixel;
+    const std::uint32_t id = it->second;
+    if (m_stamp.size() <= id) {
+        m_stamp.resize(std::size_t(id) + 1, 0);
+        m_slot.resize(std::size_t(id) + 1, 0);
+    }
     auto& entries = pixels[pixel];
-    const std::uint64_t slot = (std::uint64_t(pixel) << 32) | it->second;
-    auto [entry, added] = m_entry_of.try_emplace(slot, std::uint32_t(entries.size()));
-    if (added) {
-        entries.emplace_back(it->second, value);
+    if (m_stamp[id] != pixel + 1) {
+        m_stamp[id] = std::uint32_t(pixel + 1);
+        m_slot[id] = std::uint32_t(entries.size());
+        entries.emplace_back(id, value);
         return;
     }
-    LogValue& sum = entries[entry->second].second;
+    LogValue& sum = entries[m_slot[id]].second;
     sum.r += value.r, sum.g += value.g, sum.b += value.b;
 }
 

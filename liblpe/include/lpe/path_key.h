@@ -42,6 +42,16 @@ PathKey make_key(const KindId* scattering, std::size_t n, KindId emitter, int k)
 /// A compact byte encoding (the log's key table stores it), and back. decode() returns false on
 /// malformed bytes.
 std::string encode_key(const PathKey& key);
+/// The same into `out`, reusing its storage.
+void encode_key(const PathKey& key, std::string& out);
+/// encode_key(make_key(...)) without building the key: what the renderer calls per
+/// contribution. `scratch` holds the middle while it is sorted.
+void encode_signature_key(const KindId* scattering,
+                          std::size_t n,
+                          KindId emitter,
+                          int k,
+                          std::vector<KindId>& scratch,
+                          std::string& out);
 bool decode_key(std::string_view bytes, PathKey& key);
 
 /// How an expression relates to a key.

@@ -55,7 +55,8 @@ class PathLogTile {
 public:
     PathLogTile(int x0, int y0, int x1, int y1);
 
-    /// Adds a contribution of pixel (x, y) with the signature C scattering[0..n) emitter.
+    /// Adds a contribution of pixel (x, y) with the signature C scattering[0..n) emitter. All
+    /// contributions of a pixel come together, pixels in row order (as the renderer traces them).
     void add(int x,
              int y,
              const KindId* scattering,
@@ -73,10 +74,14 @@ public:
 
 private:
     std::unordered_map<std::string, std::uint32_t> m_ids;
-    /// (pixel << 32 | key) -> position in that pixel's entries: pixels hold hundreds of keys at
-    /// high sample counts, too many for a linear scan.
-    std::unordered_map<std::uint64_t, std::uint32_t> m_entry_of;
+    // Where each tile-local key sits in the current pixel's entries: pixels hold hundreds of
+    // keys at high sample counts, too many for a linear scan, and a map per entry costs an
+    // allocation each. A stamp says which pixel a slot belongs to.
+    std::vector<std::uint32_t> m_slot;
+    std::vector<std::uint32_t> m_stamp;
+    std::size_t m_current_pixel = 0;
     std::string m_scratch;
+    std::vector<KindId> m_middle;
 };
 
 /// Builds the log from tiles given in a fixed order (key ids by first appearance in that

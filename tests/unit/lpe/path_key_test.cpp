@@ -64,6 +64,18 @@ TEST(PathKeyTest, EncodingRoundTripsAndRejectsGarbage) {
     EXPECT_FALSE(decode_key("", ignored));
 }
 
+TEST(PathKeyTest, EncodingASignatureDirectlyEqualsEncodingItsKey) {
+    std::vector<KindId> scratch;
+    std::string direct;
+    for (const std::vector<KindId>& s : std::vector<std::vector<KindId>>{
+             {}, {1}, {1, 2}, {1, 2, 3}, {1, 2, 3, 2, 3, 4}, {3, 3, 3, 3, 3, 3, 3, 3, 1}}) {
+        for (int k = 0; k < 5; ++k) {
+            encode_signature_key(s.data(), s.size(), 5, k, scratch, direct);
+            EXPECT_EQ(direct, encode_key(make_key(s.data(), s.size(), 5, k))) << "k " << k;
+        }
+    }
+}
+
 TEST(PathKeyTest, VerdictsOnExactKeysFollowTheAutomaton) {
     EXPECT_EQ(verdict("C<RD>L", key_of({1}, 5, 2)), Verdict::Yes);
     EXPECT_EQ(verdict("C<RD>L", key_of({2}, 5, 2)), Verdict::No);
