@@ -6,7 +6,9 @@ For each reference file (an .lpl, or a deep EXR written by deep_exr_compare), fl
 lengths; each damaged copy is read by
 `deep_exr_compare --verify REFERENCE COPY` in its own process, which exits 0 (same data), 3
 (refused with a message) or 4 (different data, no error). A signal is a crash, a timeout a hang.
-Appends one row per (file, damage kind, outcome) to corruption.csv. Standard library only.
+Appends one row per (file, damage kind, outcome) to the --csv file, and one row per damaged
+copy (file, damage, byte position or length, outcome) to its "_trials" sibling. Standard
+library only.
 """
 
 import argparse
@@ -41,7 +43,7 @@ def main():
     parser.add_argument("--csv", type=Path, required=True)
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args()
-    rows = []
+    rows, trials = [], []
     for path in args.files:
         original = path.read_bytes()
         size = len(original)
@@ -51,17 +53,28 @@ def main():
                 at = (2 * i + 1) * size // (2 * args.flips)
                 damaged = bytearray(original)
                 damaged[at] ^= mask
-                tally[kind, trial(args.tool, path, bytes(damaged), path.suffix)] += 1
+                outcome = trial(args.tool, path, bytes(damaged), path.suffix)
+                tally[kind, outcome] += 1
+                trials.append({"file": path.name, "damage": kind, "at": at, "outcome": outcome})
         for i in range(args.truncations):
             length = i * size // args.truncations
-            tally["truncate", trial(args.tool, path, original[:length], path.suffix)] += 1
+            outcome = trial(args.tool, path, original[:length], path.suffix)
+            tally["truncate", outcome] += 1
+            trials.append({"file": path.name, "damage": "truncate", "at": length,
+                           "outcome": outcome})
         for (kind, outcome), count in sorted(tally.items()):
             rows.append({"file": path.name, "bytes": size, "damage": kind,
                          "outcome": outcome, "count": count})
             print(f"corrupt_study.py: {path.name}: {kind}: {outcome}: {count}", flush=True)
-    new = not args.csv.exists()
-    with open(args.csv, "a", newline="", encoding="utf-8") as out:
-        writer = csv.DictWriter(out, fieldnames=["file", "bytes", "damage", "outcome", "count"])
+    append(args.csv, ["file", "bytes", "damage", "outcome", "count"], rows)
+    append(args.csv.with_name(args.csv.stem + "_trials.csv"),
+           ["file", "damage", "at", "outcome"], trials)
+
+
+def append(path, fields, rows):
+    new = not path.exists()
+    with open(path, "a", newline="", encoding="utf-8") as out:
+        writer = csv.DictWriter(out, fieldnames=fields)
         if new:
             writer.writeheader()
         writer.writerows(rows)

@@ -7,7 +7,8 @@ design's key for every K from one render (checked against the renders of the swe
 the renderer does not have: vertex labels dropped from the middle (and the last vertex), the
 middle length capped, a prefix that counts only diffuse vertices. It also measures what a
 top-N-entries-per-pixel budget leaves out.
-Writes key_study.csv and budget.csv. Standard library only (reads logs with lpl.py).
+Writes key_study.csv, budget.csv and lengths.csv (entries and energy by path length).
+Standard library only (reads logs with lpl.py).
 """
 
 import argparse
@@ -99,6 +100,18 @@ def budget_tails(pixels, budgets):
     return out
 
 
+def lengths(log):
+    """Per number of scattering vertices: entries per pixel and share of the |luminance|."""
+    entries, energy = {}, {}
+    for _, pixel in log.pixels:
+        for key_id, r, g, b in pixel:
+            n = len(log.keys[key_id].prefix)
+            entries[n] = entries.get(n, 0) + 1
+            energy[n] = energy.get(n, 0.0) + abs(luminance(r, g, b))
+    total = sum(energy.values()) or 1.0
+    return {n: (entries[n] / len(log.pixels), energy[n] / total) for n in sorted(entries)}
+
+
 def rekey_pixels(log, key_of):
     """The log's pixels with entries merged under another key function."""
     merged = []
@@ -122,7 +135,7 @@ def main():
     logs = sorted((args.out / "logs").glob("*_kfull.lpl"))
     if not logs:
         sys.exit("key_study.py: no *_kfull.lpl logs in " + str(args.out / "logs"))
-    rows, budget_rows = [], []
+    rows, budget_rows, length_rows = [], [], []
     budgets = [int(n) for n in args.budgets.split(",")]
     for path in logs:
         log = lpl.read(path)
@@ -134,6 +147,11 @@ def main():
             rows.append({"study": study, "scene": scene, "spp": spp, "max_depth": depth,
                          "scheme": name, "entries_mean": round(mean, 3), "entries_p95": p95,
                          "entries_max": most})
+        for n, (per_pixel, share) in lengths(log).items():
+            length_rows.append({"study": study, "scene": scene, "spp": spp, "max_depth": depth,
+                                "scattering_vertices": n,
+                                "entries_per_pixel": round(per_pixel, 3),
+                                "energy_share": f"{share:.5f}"})
         # The budget applies to the design's key at the default K = 4.
         design = rekey_pixels(log, make_scheme(4))
         for n, (mean, most) in budget_tails(design, budgets).items():
@@ -145,12 +163,14 @@ def main():
             ("key_study.csv", ["study", "scene", "spp", "max_depth", "scheme", "entries_mean",
                                "entries_p95", "entries_max"], rows),
             ("budget.csv", ["study", "scene", "spp", "max_depth", "budget", "outside_mean",
-                            "outside_max"], budget_rows)):
+                            "outside_max"], budget_rows),
+            ("lengths.csv", ["study", "scene", "spp", "max_depth", "scattering_vertices",
+                             "entries_per_pixel", "energy_share"], length_rows)):
         with open(args.out / name, "w", newline="", encoding="utf-8") as out:
             writer = csv.DictWriter(out, fieldnames=fields)
             writer.writeheader()
             writer.writerows(table)
-    print("key_study.py: wrote key_study.csv and budget.csv in", args.out)
+    print("key_study.py: wrote key_study.csv, budget.csv and lengths.csv in", args.out)
 
 
 if __name__ == "__main__":

@@ -124,3 +124,33 @@ def read(path, with_pixels=True):
     if next_row != y1 or entries != total or bands != len(sections) - 4:
         raise LogError("the END totals do not match the contents")
     return log
+
+
+def _check_against_lpe_comp(comp, paths):
+    """Reads each log here and with `lpe-comp --json info`; returns the paths that disagree."""
+    import json
+    import subprocess
+
+    disagree = []
+    for path in paths:
+        log = read(path)
+        info = json.loads(subprocess.run([comp, "--json", "info", path], capture_output=True,
+                                         text=True, check=True).stdout)
+        counts = sorted(len(entries) for _, entries in log.pixels)
+        p95 = counts[min(len(counts) - 1, len(counts) * 95 // 100)]
+        if (len(log.keys), sum(counts), p95, counts[-1], log.kinds) != (
+                info["keys"], info["entries"], info["entries_per_pixel"]["p95"],
+                info["entries_per_pixel"]["max"], info["kinds"]):
+            disagree.append(path)
+    return disagree
+
+
+if __name__ == "__main__":
+    import sys
+
+    if len(sys.argv) < 3:
+        sys.exit("usage: lpl.py LPE-COMP LOG.lpl...  (checks this reader against lpe-comp info)")
+    wrong = _check_against_lpe_comp(sys.argv[1], sys.argv[2:])
+    print(f"lpl.py: {len(sys.argv) - 2 - len(wrong)} of {len(sys.argv) - 2} logs read the same "
+          "as lpe-comp info" + (": differ: " + " ".join(wrong) if wrong else ""))
+    sys.exit(1 if wrong else 0)

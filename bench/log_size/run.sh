@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
 # The path-log size study in one command: build, render the sweep, re-key, compare with deep
 # OpenEXR and other encodings, damage files, plot; figures in results/log_size/, charts copied
-# to docs/images/.
+# to docs/images/ (docs/pathlog.md explains them).
 #
-#   bench/log_size/run.sh            # everything from scratch (about 25 min on 2 busy cores)
+#   bench/log_size/run.sh            # everything from scratch (16-25 min on 2 busy cores)
 #   bench/log_size/run.sh --resume   # reuse renders already in results/log_size/runs/
 #
-# Environment: LPE_LOG_SIZE_BUILD (build directory, default build/log_size), LPE_VENV (a venv
-# with matplotlib, made if missing; default /tmp/venv), LPE_LOG_SIZE_ARGS (extra sweep.py
-# flags, e.g. "--spp 16,64 --ks 1,4,full" for a quick look).
+# Environment: LPE_LOG_SIZE_BUILD (build directory, default build/log_size), LPE_LOG_SIZE_OUT
+# (output directory, default results/log_size; charts go to docs/images/ only for the default),
+# LPE_VENV (a venv with matplotlib, made if missing; default /tmp/venv), LPE_LOG_SIZE_ARGS
+# (extra sweep.py flags, e.g. "--spp 16,64 --ks 4,full --cert-spp 16" for a quick look).
 set -euo pipefail
+shopt -s nullglob
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${LPE_LOG_SIZE_BUILD:-$root/build/log_size}"
+out="${LPE_LOG_SIZE_OUT:-$root/results/log_size}"
 venv="${LPE_VENV:-/tmp/venv}"
-out="$root/results/log_size"
 resume=""
 if [[ "${1:-}" == "--resume" ]]; then
     resume="--resume"
@@ -24,32 +26,36 @@ elif [[ $# -gt 0 ]]; then
     exit 2
 fi
 
+if [[ -z "$resume" ]]; then
+    rm -rf "$out"
+fi
+mkdir -p "$out"
+{
+    echo "${resume:+resumed }date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+    echo "commit: $(git -C "$root" rev-parse HEAD), $(git -C "$root" status --short | wc -l) paths changed"
+    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) cores"
+    echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+} >>"$out/environment.txt"
+
 echo "== build ($build)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLPE_BUILD_TESTS=OFF \
     -DLPE_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" -j 2 --target lpe-render lpe-comp deep_exr_compare
 compare="$build/bench/log_size/deep_exr_compare"
 
-if [[ -z "$resume" ]]; then
-    rm -rf "$out"
-fi
-mkdir -p "$out"
-{
-    echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-    echo "commit: $(git -C "$root" rev-parse HEAD) ($(git -C "$root" status --short | wc -l) files changed)"
-    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) cores"
-    echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
-} >"$out/environment.txt"
-
 echo "== sweep: renders, lpe-comp info and eval"
 # shellcheck disable=SC2086  # LPE_LOG_SIZE_ARGS is a list of flags
 python3 "$here/sweep.py" --build "$build" --out "$out" $resume ${LPE_LOG_SIZE_ARGS:-}
+
+echo "== the independent reader against lpe-comp info"
+python3 "$here/lpl.py" "$build/apps/lpe-comp/lpe-comp" "$out"/logs/*.lpl
 
 echo "== key study: the full-signature logs re-keyed"
 python3 "$here/key_study.py" --out "$out"
 
 echo "== deep OpenEXR against .lpl on the kept logs"
 "$compare" --header >"$out/deep_exr.csv"
+rm -rf "$out/damaged"
 for log in "$out"/logs/size_*.lpl; do
     scratch="$(mktemp -d)"
     "$compare" --repeat 3 "$log" "$scratch" >>"$out/deep_exr.csv"
@@ -62,24 +68,30 @@ for log in "$out"/logs/size_*.lpl; do
 done
 
 echo "== other encodings of the pixel bands"
-python3 "$here/encoding_study.py" --out "$out" "$out"/logs/size_*_s1024_*_k4.lpl \
-    "$out"/logs/size_*_s1024_*_kfull.lpl
+rm -f "$out/encoding.csv"
+encode=("$out"/logs/size_*_s1024_*_k4.lpl "$out"/logs/size_*_s1024_*_kfull.lpl)
+if [[ ${#encode[@]} -gt 0 ]]; then
+    python3 "$here/encoding_study.py" --out "$out" "${encode[@]}"
+fi
 
 echo "== damage: flipped bytes and truncations"
-rm -f "$out/corruption.csv"
+rm -f "$out/corruption.csv" "$out/corruption_trials.csv"
 if [[ -d "$out/damaged" ]]; then
     python3 "$here/corrupt_study.py" --tool "$compare" --flips 100 --truncations 20 \
         --csv "$out/corruption.csv" "$out"/damaged/*
 fi
 
-echo "== plots"
+echo "== plots and tables"
 if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c "import matplotlib" 2>/dev/null; then
     python3 -m venv "$venv"
     "$venv/bin/pip" install --quiet matplotlib
 fi
 "$venv/bin/python" "$here/plot.py" "$out"
-mkdir -p "$root/docs/images"
-for png in entries bytes key_study; do
-    cp "$out/$png.png" "$root/docs/images/pathlog_$png.png"
-done
-echo "run.sh: results in ${out#"$root"/}, charts in docs/images/pathlog_*.png"
+python3 "$here/summary.py" "$out"
+if [[ "$out" == "$root/results/log_size" ]]; then
+    mkdir -p "$root/docs/images"
+    for png in entries bytes key_study; do
+        cp "$out/$png.png" "$root/docs/images/pathlog_$png.png"
+    done
+fi
+echo "run.sh: results in $out"
