@@ -19,19 +19,10 @@ std::vector<AovRequest> requests(const std::vector<std::pair<std::string, std::s
     return out;
 }
 
-RenderedFrame render_room(RenderSettings s, const std::vector<AovRequest>& aovs = {}) {
-    Expected<RenderedFrame> frame = render(testing::make_room(), s, aovs, {});
-    EXPECT_TRUE(frame.has_value());
-    return std::move(frame).value();
-}
+using testing::render_room;
 
 RenderSettings small() {
-    RenderSettings s;
-    s.width = 32;
-    s.height = 24;
-    s.sample_end = 8;
-    s.max_depth = 8;
-    return s;
+    return testing::small_room_settings();
 }
 
 bool same_bits(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {

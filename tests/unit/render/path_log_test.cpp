@@ -28,18 +28,11 @@ std::vector<AovRequest> requests(const std::vector<std::string>& expressions) {
 
 RenderedFrame render_logged(int k, RenderSettings s, const std::vector<AovRequest>& aovs = {}) {
     s.log_prefix_length = k;
-    Expected<RenderedFrame> frame = render(testing::make_room(), s, aovs, {});
-    EXPECT_TRUE(frame.has_value());
-    return std::move(frame).value();
+    return testing::render_room(s, aovs);
 }
 
 RenderSettings small() {
-    RenderSettings s;
-    s.width = 32;
-    s.height = 24;
-    s.sample_end = 8;
-    s.max_depth = 8;
-    return s;
+    return testing::small_room_settings();
 }
 
 // The expressions of the V-Ray page and the presets: at least 20.

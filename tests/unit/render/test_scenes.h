@@ -4,6 +4,8 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 
@@ -143,6 +145,24 @@ inline Scene make_room() {
     scene.environment.color = Rgb(0.1f, 0.12f, 0.15f);
     scene.camera = look_at({0, 1, 3.4f}, {0, 1, 0}, 0.75f);
     return scene;
+}
+
+/// The settings the room tests share: 32x24, 8 samples, depth 8.
+inline RenderSettings small_room_settings() {
+    RenderSettings s;
+    s.width = 32;
+    s.height = 24;
+    s.sample_end = 8;
+    s.max_depth = 8;
+    return s;
+}
+
+/// Renders make_room(); a failure fails the calling test.
+inline RenderedFrame render_room(const RenderSettings& s,
+                                 const std::vector<AovRequest>& aovs = {}) {
+    Expected<RenderedFrame> frame = render(make_room(), s, aovs, {});
+    EXPECT_TRUE(frame.has_value());
+    return frame ? std::move(frame).value() : RenderedFrame{};
 }
 
 /// The mean of an AOV (index -1: the beauty) over the rendered window, and its standard error
