@@ -2,11 +2,12 @@
 # Builds everything and runs the whole test suite, as a new user and CI do.
 #   scripts/test.sh        release build, all tests
 #   scripts/test.sh --ci   warnings as errors, and clang-format must report no difference
+#                          (LPE_STRICT=1 in the environment does the same; .ci/run uses it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 preset=release
-if [[ "${1:-}" == "--ci" ]]; then
+if [[ "${1:-}" == "--ci" || "${LPE_STRICT:-}" == "1" ]]; then
     preset=ci
 fi
 
