@@ -21,6 +21,7 @@ add_library(lpe_render
     src/microfacet.cpp
     src/ray_tracer.cpp
     src/renderer.cpp
+    src/sampler.cpp
     src/sampling.cpp
     src/texture.cpp
     src/variance_report.cpp

@@ -42,6 +42,7 @@ struct Options {
     int spp = 16;
     std::string resolution = "256x256";
     std::string integrator = "mis";
+    std::string sampler = "sobol";
     int max_depth = 8;
     std::vector<std::string> aovs;
     std::vector<std::string> presets;
@@ -86,6 +87,9 @@ bool resolve_settings(const Options& o, render::RenderSettings& s) {
     }
     if (!render::parse_integrator(o.integrator, s.integrator)) {
         return fail("--integrator: expected mis, bsdf or light, got '" + o.integrator + "'");
+    }
+    if (!render::parse_sampler(o.sampler, s.sampler)) {
+        return fail("--sampler: expected sobol or independent, got '" + o.sampler + "'");
     }
     s.sample_begin = 0;
     s.sample_end = o.spp;
@@ -244,6 +248,7 @@ int run(const Options& o) {
     exr.data = o.data;
     exr.attributes = {{"lpe:scene", o.scene},
                       {"lpe:integrator", render::integrator_name(settings.integrator)},
+                      {"lpe:sampler", render::sampler_name(settings.sampler)},
                       {"lpe:max_depth", std::to_string(settings.max_depth)},
                       {"lpe:sample_range", std::to_string(settings.sample_begin) + ":"
                                                + std::to_string(settings.sample_end)},
@@ -297,6 +302,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--res", o.resolution, "Resolution WIDTHxHEIGHT")->capture_default_str();
     app.add_option("--integrator", o.integrator, "mis, bsdf or light")->capture_default_str();
+    app.add_option("--sampler", o.sampler,
+                   "sobol (scrambled low-discrepancy points) or independent (uniform random)")
+        ->capture_default_str();
     app.add_option("--max-depth", o.max_depth, "Most scattering vertices on a path")
         ->check(CLI::Range(0, 256))
         ->capture_default_str();

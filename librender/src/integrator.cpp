@@ -169,10 +169,11 @@ void estimate_direct(const RenderContext& c,
                      const Frame& frame,
                      const SurfaceBsdf& bsdf,
                      std::size_t mesh,
-                     Rng& rng) {
+                     Sampler& sampler) {
     LightSample ls;
-    const float u_choice = rng.next(), u1 = rng.next(), u2 = rng.next();
-    if (!c.lights->sample(sp.p, u_choice, u1, u2, ls) || ls.pdf <= 0 || ls.radiance.is_black()) {
+    const float u_choice = sampler.next_1d();
+    const Sample2 u = sampler.next_2d();
+    if (!c.lights->sample(sp.p, u_choice, u.u, u.v, ls) || ls.pdf <= 0 || ls.radiance.is_black()) {
         return;
     }
     const Vec3 wi = frame.to_local(ls.wi);
@@ -225,8 +226,12 @@ void RenderContext::set_camera(const Camera& camera) {
     forward = normalize(camera.world_from_camera.vector({0, 0, -1}));
 }
 
-void trace_sample(
-    const RenderContext& c, int x, int y, Rng& rng, SampleScratch& scratch, SampleResult& result) {
+void trace_sample(const RenderContext& c,
+                  int x,
+                  int y,
+                  Sampler& sampler,
+                  SampleScratch& scratch,
+                  SampleResult& result) {
     const Scene& scene = *c.scene;
     result.beauty = {};
     result.alpha = 0;
@@ -239,8 +244,9 @@ void trace_sample(
     Recorder recorder(c, result);
 
     // Camera ray through a uniformly jittered point of the pixel (a box filter).
-    const float px = (float(x) + rng.next()) / float(c.width);
-    const float py = (float(y) + rng.next()) / float(c.height);
+    const Sample2 film = sampler.next_2d();
+    const float px = (float(x) + film.u) / float(c.width);
+    const float py = (float(y) + film.v) / float(c.height);
     const Vec3 local{(2 * px - 1) * c.tan_half_fov * c.aspect, (1 - 2 * py) * c.tan_half_fov, -1};
     Vec3 origin = c.eye;
     Vec3 direction = normalize(scene.camera.world_from_camera.vector(local));
@@ -336,16 +342,16 @@ void trace_sample(
         if (sample_lights) {
             SurfacePoint view_side = sp;
             view_side.ng = ng_view;
-            estimate_direct(c, recorder, path, view_side, frame, bsdf, hit.mesh, rng);
+            estimate_direct(c, recorder, path, view_side, frame, bsdf, hit.mesh, sampler);
         }
 
         // Sample a lobe and a direction; the lobe is the vertex's event.
         LobeKind lobe = LobeKind::Diffuse;
-        if (!bsdf.choose_lobe(rng.next(), lobe)) {
+        if (!bsdf.choose_lobe(sampler.next_1d(), lobe)) {
             break;
         }
-        const float u1 = rng.next(), u2 = rng.next();
-        const LobeSample s = bsdf.sample(lobe, u1, u2);
+        const Sample2 u = sampler.next_2d();
+        const LobeSample s = bsdf.sample(lobe, u.u, u.v);
         if (s.pdf <= 0 || s.weight.is_black()) {
             break;
         }
@@ -367,7 +373,7 @@ void trace_sample(
         // Russian roulette after a few bounces, keeping the estimate unbiased.
         if (path.scattering_vertices >= 3) {
             const float q = std::min(0.95f, path.throughput.max_component());
-            if (rng.next() >= q) {
+            if (sampler.next_1d() >= q) {
                 break;
             }
             path.throughput = path.throughput / q;

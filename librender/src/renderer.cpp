@@ -144,10 +144,10 @@ Expected<RenderedFrame> render(const Scene& scene,
             for (int x = x0; x < x1; ++x) {
                 const std::size_t p = std::size_t(y) * std::size_t(settings.width) + std::size_t(x);
                 for (int s = settings.sample_begin; s < settings.sample_end; ++s) {
-                    Rng rng(settings.seed, p, std::uint64_t(s));
+                    Sampler sampler(settings.sampler, settings.seed, p, std::uint64_t(s));
                     sample.log_x = x;
                     sample.log_y = y;
-                    trace_sample(context, x, y, rng, scratch, sample);
+                    trace_sample(context, x, y, sampler, scratch, sample);
                     if (log_tile != nullptr) {
                         log_tile->add_alpha(x, y, sample.alpha);
                     }

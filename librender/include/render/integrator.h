@@ -8,7 +8,7 @@
 #include "render/events.h"
 #include "render/lights.h"
 #include "render/ray_tracer.h"
-#include "render/rng.h"
+#include "render/sampler.h"
 #include "render/scene.h"
 
 #include <cstdint>
@@ -78,11 +78,11 @@ struct RenderContext {
     void set_camera(const Camera& camera);
 };
 
-/// Traces one sample of pixel (x, y) with its own random stream.
+/// Traces one sample of pixel (x, y), drawing its random numbers from `sampler`.
 void trace_sample(const RenderContext& context,
                   int x,
                   int y,
-                  Rng& rng,
+                  Sampler& sampler,
                   SampleScratch& scratch,
                   SampleResult& result);
 

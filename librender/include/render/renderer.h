@@ -26,6 +26,7 @@ struct RenderSettings {
     int max_depth = 8;
     std::uint64_t seed = 0;
     IntegratorKind integrator = IntegratorKind::Mis;
+    SamplerKind sampler = SamplerKind::Sobol;
     int threads = 0;  ///< 0 = all cores
     Crop crop;
     int log_prefix_length = -1;  ///< K of the path log; -1 = no path log
