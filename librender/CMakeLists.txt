@@ -23,6 +23,7 @@ add_library(lpe_render
     src/renderer.cpp
     src/sampler.cpp
     src/sampling.cpp
+    src/shading_triangles.cpp
     src/texture.cpp
     src/variance_report.cpp
 )

@@ -2,6 +2,7 @@
 // that keep the layering energy-conserving.
 #include "render/bsdf.h"
 
+#include "render/events.h"
 #include "render/microfacet.h"
 #include "render/sampling.h"
 
@@ -99,6 +100,14 @@ bool no_rough_dielectric_specular(const Material& m) {
            && std::isfinite(1 / m.ior);
 }
 
+// The constants with every lobe's weight computed, present or not: the constructor without
+// precomputed constants is the reference that method_limits_test checks lobe_can_scatter()
+// against, and that bsdf_constants_test checks the pruned constructor against.
+BsdfConstants every_lobe(BsdfConstants k) {
+    k.present.fill(true);
+    return k;
+}
+
 }  // namespace
 
 Vertex lobe_vertex(LobeKind lobe, const Material& material) {
@@ -189,61 +198,102 @@ float AlbedoTables::lookup(const std::array<float, kSize>& table, float cos_o) {
     return lookup(table, locate(cos_o));
 }
 
+BsdfConstants BsdfConstants::compute(const Material& m) {
+    BsdfConstants k;
+    k.coat = std::clamp(m.clearcoat, 0.0f, 1.0f);
+    k.metal = std::clamp(m.metallic, 0.0f, 1.0f);
+    k.transmission = std::clamp(m.transmission, 0.0f, 1.0f);
+    k.diffuse_transmission = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
+    k.sheen_max = max_component(m.sheen_color);
+    k.diffuse_transmission_average = m.diffuse_transmission_color.average();
+    k.eta_entering = m.thin_walled ? 1.0f : m.ior;
+    k.eta_leaving = m.thin_walled ? 1.0f : 1 / m.ior;
+    for (int i = 0; i < kLobeCount; ++i) {
+        k.present[i] = lobe_can_scatter(LobeKind(i), m);
+        k.delta[i] = lobe_is_delta(LobeKind(i), m);
+    }
+    return k;
+}
+
 SurfaceBsdf::SurfaceBsdf(
     const Material& material, const AlbedoTables& tables, Rgb base_color, Vec3 wo, bool entering)
+    : SurfaceBsdf(
+        material, tables, every_lobe(BsdfConstants::compute(material)), base_color, wo, entering) {}
+
+SurfaceBsdf::SurfaceBsdf(const Material& material,
+                         const AlbedoTables& tables,
+                         const BsdfConstants& k,
+                         Rgb base_color,
+                         Vec3 wo,
+                         bool entering)
     : m_material(material),
       m_base(base_color),
       m_wo(Vec3{wo.x, wo.y, std::max(wo.z, 1e-6f)}),
-      m_eta(material.thin_walled ? 1.0f : (entering ? material.ior : 1 / material.ior)),
+      m_eta(entering ? k.eta_entering : k.eta_leaving),
       m_alpha(material.roughness * material.roughness),
-      m_sheen_normalisation(
-          max_component(material.sheen_color) > 0
-              ? 1 / std::max(1.0f, AlbedoTables::lookup(tables.sheen, std::max(wo.z, kGrazingCos)))
-              : 1.0f) {
-    // Built at every hit: the cost is kept to what the lobe weights need.
+      m_sheen_normalisation(1.0f),
+      m_delta(k.delta) {
+    // Built at every hit: the cost is kept to what the weights of the lobes present need. The
+    // arithmetic of each weight is the same, operation for operation, with or without the
+    // constants, so that the two constructors give the same bits.
     const Material& m = material;
     const float cos_o = m_wo.z;
+    // The tables' grazing end is kGrazingCos = the smallest m_wo.z, so the sheen normalisation
+    // reads the same position as the weights.
     const AlbedoTables::Position at = AlbedoTables::locate(cos_o);
-    const float coat = std::clamp(m.clearcoat, 0.0f, 1.0f);
     const float e_coat = AlbedoTables::lookup(tables.coat, at);
-    m_scale_below_coat = 1 - coat * e_coat;
-    const float e_sheen = AlbedoTables::lookup(tables.sheen, at) * max_component(m.sheen_color);
+    m_scale_below_coat = 1 - k.coat * e_coat;
+    const float sheen_albedo = AlbedoTables::lookup(tables.sheen, at);
+    if (k.sheen_max > 0) {
+        m_sheen_normalisation = 1 / std::max(1.0f, sheen_albedo);
+    }
+    const float e_sheen = sheen_albedo * k.sheen_max;
     m_scale_below_sheen = m_scale_below_coat * (1 - std::min(1.0f, e_sheen));
     const bool from_inside = !m.thin_walled && !entering;
     const float e_spec =
         AlbedoTables::lookup(from_inside ? tables.specular_inside : tables.specular_outside, at);
     m_scale_below_specular = 1 - e_spec;
 
-    const float metal = std::clamp(m.metallic, 0.0f, 1.0f);
-    const float transmission = std::clamp(m.transmission, 0.0f, 1.0f);
-    const float dt = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
-    const float dielectric = m_scale_below_sheen * (1 - metal);
-    // Without transmission the Fresnel term multiplies a zero weight, so it is not evaluated:
-    // max(0, w) below is 0 either way (for a NaN product too).
-    const float fresnel_t =
-        transmission == 0 ? 0.0f
-                          : 1 - dielectric_specular_scalar(m, cos_o, m.thin_walled ? m.ior : m_eta);
+    const float dielectric = m_scale_below_sheen * (1 - k.metal);
+    m_diffuse_part = dielectric * (1 - k.transmission) * m_scale_below_specular;
 
     std::array<float, kLobeCount> w{};
-    w[int(LobeKind::Coat)] = coat * e_coat;
-    w[int(LobeKind::Sheen)] = m_scale_below_coat * e_sheen;
-    w[int(LobeKind::Specular)] =
-        m_scale_below_sheen * metal * fresnel_schlick(m_base, cos_o).average()
-        + dielectric * e_spec;
-    w[int(LobeKind::Transmission)] = dielectric * transmission * m_base.average() * fresnel_t;
-    const float diffuse_part = dielectric * (1 - transmission) * m_scale_below_specular;
-    w[int(LobeKind::Diffuse)] = diffuse_part * (1 - dt) * m_base.average();
-    w[int(LobeKind::DiffuseTransmission)] =
-        diffuse_part * dt * m.diffuse_transmission_color.average();
+    if (k.present[int(LobeKind::Coat)]) {
+        w[int(LobeKind::Coat)] = k.coat * e_coat;
+    }
+    if (k.present[int(LobeKind::Sheen)]) {
+        w[int(LobeKind::Sheen)] = m_scale_below_coat * e_sheen;
+    }
+    if (k.present[int(LobeKind::Specular)]) {
+        w[int(LobeKind::Specular)] =
+            m_scale_below_sheen * k.metal * fresnel_schlick(m_base, cos_o).average()
+            + dielectric * e_spec;
+    }
+    if (k.present[int(LobeKind::Transmission)]) {
+        // Without transmission the Fresnel term multiplies a zero weight, so it is not
+        // evaluated: max(0, w) is 0 either way (for a NaN product too).
+        const float fresnel_t =
+            k.transmission == 0
+                ? 0.0f
+                : 1 - dielectric_specular_scalar(m, cos_o, m.thin_walled ? m.ior : m_eta);
+        w[int(LobeKind::Transmission)] = dielectric * k.transmission * m_base.average() * fresnel_t;
+    }
+    if (k.present[int(LobeKind::Diffuse)]) {
+        w[int(LobeKind::Diffuse)] =
+            m_diffuse_part * (1 - k.diffuse_transmission) * m_base.average();
+    }
+    if (k.present[int(LobeKind::DiffuseTransmission)]) {
+        w[int(LobeKind::DiffuseTransmission)] =
+            m_diffuse_part * k.diffuse_transmission * k.diffuse_transmission_average;
+    }
 
     float total = 0;
     for (float x : w) {
         total += std::max(0.0f, x);
     }
-    for (int k = 0; k < kLobeCount; ++k) {
+    for (int i = 0; i < kLobeCount; ++i) {
         // max(0, w) / total, without dividing for the absent lobes (0 / total is 0).
-        m_probability[k] = total > 0 && w[k] > 0 ? w[k] / total : 0.0f;
-        m_delta[k] = lobe_is_delta(LobeKind(k), m);
+        m_probability[i] = total > 0 && w[i] > 0 ? w[i] / total : 0.0f;
     }
 }
 
@@ -347,17 +397,12 @@ Rgb SurfaceBsdf::eval(LobeKind lobe, Vec3 wi) const {
         return {};
     }
     const Material& m = m_material;
-    // The share of the diffuse lobes: what the layers above them leave.
-    auto diffuse_part = [&] {
-        const float dielectric = m_scale_below_sheen * (1 - std::clamp(m.metallic, 0.0f, 1.0f));
-        return dielectric * (1 - std::clamp(m.transmission, 0.0f, 1.0f)) * m_scale_below_specular;
-    };
     const float dt = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
     switch (lobe) {
         case LobeKind::Diffuse:
-            return wi.z > 0 ? m_base * (diffuse_part() * (1 - dt) * kInvPi) : Rgb{};
+            return wi.z > 0 ? m_base * (m_diffuse_part * (1 - dt) * kInvPi) : Rgb{};
         case LobeKind::DiffuseTransmission:
-            return wi.z < 0 ? m.diffuse_transmission_color * (diffuse_part() * dt * kInvPi) : Rgb{};
+            return wi.z < 0 ? m.diffuse_transmission_color * (m_diffuse_part * dt * kInvPi) : Rgb{};
         case LobeKind::Specular:
             return eval_specular(wi);
         case LobeKind::Transmission:

@@ -67,20 +67,15 @@ struct SurfacePoint {
     float u = 0, v = 0;
 };
 
-SurfacePoint surface_at(const Scene& scene, const Hit& hit) {
-    const Mesh& mesh = scene.meshes[hit.mesh];
-    const std::uint32_t i0 = mesh.indices[3 * hit.triangle],
-                        i1 = mesh.indices[3 * hit.triangle + 1],
-                        i2 = mesh.indices[3 * hit.triangle + 2];
+SurfacePoint surface_at(const ShadingTriangles& triangles, const Hit& hit) {
+    const ShadingTriangle& t = triangles.get(hit.mesh, hit.triangle);
     const float b0 = 1 - hit.b1 - hit.b2;
     SurfacePoint s;
-    const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
-    s.p = p0 * b0 + p1 * hit.b1 + p2 * hit.b2;
-    s.ng = normalize(cross(p1 - p0, p2 - p0));
+    s.p = t.p0 * b0 + t.p1 * hit.b1 + t.p2 * hit.b2;
+    s.ng = t.ng;
     s.ns = s.ng;
-    if (!mesh.normals.empty()) {
-        const Vec3 n =
-            mesh.normals[i0] * b0 + mesh.normals[i1] * hit.b1 + mesh.normals[i2] * hit.b2;
+    if (triangles.has_normals(hit.mesh)) {
+        const Vec3 n = t.n0 * b0 + t.n1 * hit.b1 + t.n2 * hit.b2;
         if (dot(n, n) > 0) {
             s.ns = normalize(n);
             if (dot(s.ns, s.ng) < 0) {
@@ -88,10 +83,9 @@ SurfacePoint surface_at(const Scene& scene, const Hit& hit) {
             }
         }
     }
-    if (!mesh.uvs.empty()) {
-        s.u = mesh.uvs[2 * i0] * b0 + mesh.uvs[2 * i1] * hit.b1 + mesh.uvs[2 * i2] * hit.b2;
-        s.v = mesh.uvs[2 * i0 + 1] * b0 + mesh.uvs[2 * i1 + 1] * hit.b1
-              + mesh.uvs[2 * i2 + 1] * hit.b2;
+    if (triangles.has_uvs(hit.mesh)) {
+        s.u = t.uv[0] * b0 + t.uv[2] * hit.b1 + t.uv[4] * hit.b2;
+        s.v = t.uv[1] * b0 + t.uv[3] * hit.b1 + t.uv[5] * hit.b2;
     }
     return s;
 }
@@ -281,7 +275,7 @@ void trace_sample(const RenderContext& c,
             }
             break;
         }
-        const SurfacePoint sp = surface_at(scene, hit);
+        const SurfacePoint sp = surface_at(*c.triangles, hit);
         const Mesh& mesh = scene.meshes[hit.mesh];
         const Material& material = scene.materials[std::size_t(mesh.material)];
         const Vec3 wo_world = -direction;
@@ -328,7 +322,8 @@ void trace_sample(const RenderContext& c,
         if (material.base_color_texture >= 0) {
             base *= scene.textures[std::size_t(material.base_color_texture)]->sample(sp.u, sp.v);
         }
-        const SurfaceBsdf bsdf(material, (*c.albedo)[std::size_t(mesh.material)], base,
+        const SurfaceBsdf bsdf(material, (*c.albedo)[std::size_t(mesh.material)],
+                               (*c.bsdf_constants)[std::size_t(mesh.material)], base,
                                frame.to_local(wo_world), front);
         if (path.scattering_vertices == 0) {
             // Coverage and the data layers come from the camera ray's hit.

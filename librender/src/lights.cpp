@@ -52,9 +52,14 @@ LightSampler::LightSampler(const Scene& scene, const EventTable& events)
             const Vec3 p0 = mesh.positions[mesh.indices[3 * t]];
             const Vec3 p1 = mesh.positions[mesh.indices[3 * t + 1]];
             const Vec3 p2 = mesh.positions[mesh.indices[3 * t + 2]];
-            m_triangles.emplace_back(std::uint32_t(i), std::uint32_t(t));
-            weights.push_back(0.5f * length(cross(p1 - p0, p2 - p0))
-                              * material.emission.luminance());
+            LightTriangle lt;
+            lt.mesh = std::uint32_t(i), lt.triangle = std::uint32_t(t);
+            lt.p0 = p0, lt.p1 = p1, lt.p2 = p2;
+            const Vec3 ng = cross(p1 - p0, p2 - p0);
+            lt.n = normalize(ng);
+            lt.area = 0.5f * length(ng);
+            m_triangles.push_back(lt);
+            weights.push_back(lt.area * material.emission.luminance());
         }
     }
     m_has_area = !m_triangles.empty();
@@ -123,11 +128,7 @@ float LightSampler::pdf_area_light(
     if (m_triangle_index[mesh] == kNoTriangles) {
         return 0;
     }
-    const Mesh& m = m_scene.meshes[mesh];
-    const Vec3 p0 = m.positions[m.indices[3 * triangle]];
-    const Vec3 p1 = m.positions[m.indices[3 * triangle + 1]];
-    const Vec3 p2 = m.positions[m.indices[3 * triangle + 2]];
-    const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
+    const float area = m_triangles[m_triangle_index[mesh] + triangle].area;
     const Vec3 to_light = y - p;
     const float d2 = dot(to_light, to_light);
     const float cos_light = std::abs(dot(normalize(n_light), normalize(to_light)));
@@ -177,17 +178,14 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
         const float u_triangle =
             std::clamp(u_choice * float(m_choices) - float(punctual), 0.0f, 0.99999994f);
         const std::size_t index = m_triangle_choice.sample(u_triangle, p_triangle);
-        const auto [mesh_index, triangle] = m_triangles[index];
+        const LightTriangle& lt = m_triangles[index];
+        const std::uint32_t mesh_index = lt.mesh, triangle = lt.triangle;
         const Mesh& mesh = m_scene.meshes[mesh_index];
-        const std::uint32_t i0 = mesh.indices[3 * triangle], i1 = mesh.indices[3 * triangle + 1],
-                            i2 = mesh.indices[3 * triangle + 2];
         float b1 = 0, b2 = 0;
         sample_triangle(u1, u2, b1, b2);
         const float b0 = 1 - b1 - b2;
-        const Vec3 y = mesh.positions[i0] * b0 + mesh.positions[i1] * b1 + mesh.positions[i2] * b2;
-        const Vec3 ng =
-            cross(mesh.positions[i1] - mesh.positions[i0], mesh.positions[i2] - mesh.positions[i0]);
-        const float area = 0.5f * length(ng);
+        const Vec3 y = lt.p0 * b0 + lt.p1 * b1 + lt.p2 * b2;
+        const float area = lt.area;
         const Vec3 to_light = y - p;
         const float d2 = dot(to_light, to_light);
         if (area <= 0 || d2 <= 0) {
@@ -195,13 +193,15 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
         }
         out.distance = std::sqrt(d2);
         out.wi = to_light / out.distance;
-        const Vec3 n = normalize(ng);
-        const float cos_light = dot(n, -out.wi);
+        const float cos_light = dot(lt.n, -out.wi);
         if (cos_light == 0) {
             return false;
         }
         float u = 0, v = 0;
         if (!mesh.uvs.empty()) {
+            const std::uint32_t i0 = mesh.indices[3 * triangle],
+                                i1 = mesh.indices[3 * triangle + 1],
+                                i2 = mesh.indices[3 * triangle + 2];
             u = mesh.uvs[2 * i0] * b0 + mesh.uvs[2 * i1] * b1 + mesh.uvs[2 * i2] * b2;
             v = mesh.uvs[2 * i0 + 1] * b0 + mesh.uvs[2 * i1 + 1] * b1 + mesh.uvs[2 * i2 + 1] * b2;
         }

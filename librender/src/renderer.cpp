@@ -50,11 +50,14 @@ Expected<RenderedFrame> render(const Scene& scene,
     if (!tracer) {
         return tracer.errors();
     }
+    const ShadingTriangles triangles(scene);
     const EventTable events(scene);
     const LightSampler lights(scene, events);
     std::vector<AlbedoTables> albedo;
+    std::vector<BsdfConstants> bsdf_constants;
     for (const Material& m : scene.materials) {
         albedo.push_back(AlbedoTables::compute(m));
+        bsdf_constants.push_back(BsdfConstants::compute(m));
     }
     std::vector<BoundAov> bound;
     for (const AovRequest& aov : aovs) {
@@ -64,10 +67,12 @@ Expected<RenderedFrame> render(const Scene& scene,
 
     RenderContext context;
     context.scene = &scene;
+    context.triangles = &triangles;
     context.tracer = tracer->get();
     context.events = &events;
     context.lights = &lights;
     context.albedo = &albedo;
+    context.bsdf_constants = &bsdf_constants;
     context.aovs = &bound;
     context.integrator = settings.integrator;
     context.max_depth = settings.max_depth;

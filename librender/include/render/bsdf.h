@@ -59,6 +59,23 @@ struct AlbedoTables {
     }
 };
 
+/// What the lobe weights of one material need that does not depend on the shading point,
+/// computed once per material: SurfaceBsdf is built at every hit.
+struct BsdfConstants {
+    // The material's factors clamped to [0, 1], as the weights use them.
+    float coat = 0, metal = 0, transmission = 0, diffuse_transmission = 0;
+    float sheen_max = 0;                     ///< max_component(sheen_color)
+    float diffuse_transmission_average = 0;  ///< diffuse_transmission_color.average()
+    float eta_entering = 1;                  ///< SurfaceBsdf's eta when wo is on the front side
+    float eta_leaving = 1;                   ///< ... on the back side (1 / ior for solids)
+    /// lobe_can_scatter() of each lobe: where false, the lobe's weight is never positive, so
+    /// it is not computed (its probability is 0 either way).
+    std::array<bool, kLobeCount> present{};
+    std::array<bool, kLobeCount> delta{};  ///< lobe_is_delta() of each lobe
+
+    static BsdfConstants compute(const Material& material);
+};
+
 /// One lobe's sample: the direction, f * |cos| / pdf, and the pdf (0 for a failed sample).
 struct LobeSample {
     Vec3 wi;
@@ -73,6 +90,14 @@ public:
     /// geometric front side (it selects eta for solids).
     SurfaceBsdf(const Material& material,
                 const AlbedoTables& tables,
+                Rgb base_color,
+                Vec3 wo,
+                bool entering);
+    /// The same BSDF, with the material's constants computed beforehand (`constants` must be
+    /// BsdfConstants::compute(material)).
+    SurfaceBsdf(const Material& material,
+                const AlbedoTables& tables,
+                const BsdfConstants& constants,
                 Rgb base_color,
                 Vec3 wo,
                 bool entering);
@@ -107,6 +132,7 @@ private:
     float m_scale_below_coat;      ///< 1 - clearcoat * E_coat(cos_o)
     float m_scale_below_sheen;     ///< the above times 1 - max(sheen) * E_sheen(cos_o)
     float m_scale_below_specular;  ///< 1 - E_specular(cos_o), for the diffuse lobes
+    float m_diffuse_part;          ///< what the layers above leave the two diffuse lobes
     /// 1 / max(1, E_sheen(cos_o)): Charlie sheen with Ashikhmin's visibility returns more than
     /// it receives near grazing (E about 1.4 at sheen roughness 0.3), scaled down to 1 there.
     float m_sheen_normalisation;

@@ -10,6 +10,7 @@
 #include "render/ray_tracer.h"
 #include "render/sampler.h"
 #include "render/scene.h"
+#include "render/shading_triangles.h"
 
 #include <cstdint>
 #include <string>
@@ -61,10 +62,12 @@ struct SampleScratch {
 /// Everything a sample needs, shared read-only by all threads.
 struct RenderContext {
     const Scene* scene = nullptr;
+    const ShadingTriangles* triangles = nullptr;  ///< of *scene
     const RayTracer* tracer = nullptr;
     const EventTable* events = nullptr;
     const LightSampler* lights = nullptr;
-    const std::vector<AlbedoTables>* albedo = nullptr;  ///< one per material
+    const std::vector<AlbedoTables>* albedo = nullptr;           ///< one per material
+    const std::vector<BsdfConstants>* bsdf_constants = nullptr;  ///< one per material
     const std::vector<BoundAov>* aovs = nullptr;
     IntegratorKind integrator = IntegratorKind::Mis;
     int max_depth = 8;  ///< most scattering vertices in a path

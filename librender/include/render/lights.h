@@ -48,7 +48,15 @@ private:
     int m_choices = 0;  ///< punctual lights + area group + environment
     bool m_has_area = false;
     bool m_has_environment = false;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> m_triangles;  ///< (mesh, triangle)
+    /// An emissive triangle with what sampling a point on it and its density need, computed
+    /// once here instead of at every light sample.
+    struct LightTriangle {
+        std::uint32_t mesh = 0, triangle = 0;
+        Vec3 p0, p1, p2;
+        Vec3 n;          ///< unit geometric normal
+        float area = 0;  ///< 0.5 * length(cross(p1 - p0, p2 - p0))
+    };
+    std::vector<LightTriangle> m_triangles;
     Distribution1D m_triangle_choice;           ///< over m_triangles, by area * luminance
     std::vector<std::size_t> m_triangle_index;  ///< first entry of each mesh in m_triangles, or -1
     Distribution2D m_environment_map;  ///< over the equirectangular image, by luminance * sin

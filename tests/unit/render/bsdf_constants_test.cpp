@@ -1,0 +1,95 @@
+// The BSDF built from precomputed material constants, which skips the weights of lobes that
+// lobe_can_scatter() rules out, against the reference constructor that computes every lobe:
+// the same bits for every probability, value, density and sample, over materials at the edges
+// of every factor (NaN included) and many angles.
+#include "render/bsdf.h"
+#include "render/rng.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace lpe::render {
+namespace {
+
+std::uint32_t bits(float x) {
+    std::uint32_t b = 0;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+void expect_same(Rgb a, Rgb b, const char* what, int material) {
+    EXPECT_EQ(bits(a.r), bits(b.r)) << what << ", material " << material;
+    EXPECT_EQ(bits(a.g), bits(b.g)) << what << ", material " << material;
+    EXPECT_EQ(bits(a.b), bits(b.b)) << what << ", material " << material;
+}
+
+TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
+    const float levels[] = {0.0f, 1e-4f, 0.5f, 1.0f, std::numeric_limits<float>::quiet_NaN()};
+    Rng rng(11, 0, 0);
+    int present = 0, pruned = 0;
+    for (int i = 0; i < 400; ++i) {
+        // NaN rarely, so that most materials are ordinary ones.
+        auto pick = [&] {
+            return levels[std::min(rng.next() < 0.03f ? 4 : 3, int(rng.next() * 4))];
+        };
+        Material m;
+        m.base_color = Rgb(pick(), pick(), pick());
+        m.metallic = pick();
+        m.roughness = pick();
+        m.specular = pick();
+        m.specular_color = Rgb(pick());
+        m.ior = rng.next() < 0.5f ? 1.5f : 1.33f;
+        m.transmission = pick();
+        m.thin_walled = rng.next() < 0.5f;
+        m.diffuse_transmission = pick();
+        m.diffuse_transmission_color = Rgb(pick(), pick(), 0);
+        m.clearcoat = pick();
+        m.clearcoat_roughness = pick();
+        m.sheen_color = Rgb(pick(), 0, 0);
+        m.sheen_roughness = pick();
+        const AlbedoTables tables = AlbedoTables::compute(m);
+        const BsdfConstants constants = BsdfConstants::compute(m);
+        for (int k = 0; k < kLobeCount; ++k) {
+            (constants.present[k] ? present : pruned) += 1;
+        }
+        for (int j = 0; j < 8; ++j) {
+            const float cos_o = j == 0 ? 0.0f : rng.next();
+            const Vec3 wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
+            const bool entering = rng.next() < 0.5f;
+            const SurfaceBsdf reference(m, tables, m.base_color, wo, entering);
+            const SurfaceBsdf pruned_bsdf(m, tables, constants, m.base_color, wo, entering);
+            const Vec3 wi =
+                normalize(Vec3{rng.next() - 0.5f, rng.next() - 0.5f, rng.next() - 0.5f});
+            const float u1 = rng.next(), u2 = rng.next();
+            for (int k = 0; k < kLobeCount; ++k) {
+                const auto lobe = LobeKind(k);
+                EXPECT_EQ(bits(reference.lobe_probability(lobe)),
+                          bits(pruned_bsdf.lobe_probability(lobe)))
+                    << "lobe " << k << ", material " << i;
+                EXPECT_EQ(reference.is_delta(lobe), pruned_bsdf.is_delta(lobe));
+                expect_same(reference.eval(lobe, wi), pruned_bsdf.eval(lobe, wi), "eval", i);
+                EXPECT_EQ(bits(reference.pdf(lobe, wi)), bits(pruned_bsdf.pdf(lobe, wi)))
+                    << "pdf of lobe " << k << ", material " << i;
+                const LobeSample a = reference.sample(lobe, u1, u2),
+                                 b = pruned_bsdf.sample(lobe, u1, u2);
+                EXPECT_EQ(bits(a.pdf), bits(b.pdf)) << "sample pdf, material " << i;
+                expect_same(a.weight, b.weight, "sample weight", i);
+                expect_same(Rgb(a.wi.x, a.wi.y, a.wi.z), Rgb(b.wi.x, b.wi.y, b.wi.z), "sample wi",
+                            i);
+            }
+            LobeKind a = LobeKind::Diffuse, b = LobeKind::Diffuse;
+            const float u = rng.next();
+            EXPECT_EQ(reference.choose_lobe(u, a), pruned_bsdf.choose_lobe(u, b));
+            EXPECT_EQ(a, b);
+        }
+    }
+    EXPECT_GT(present, 500);
+    EXPECT_GT(pruned, 500);  // the pruning has something to skip
+}
+
+}  // namespace
+}  // namespace lpe::render
