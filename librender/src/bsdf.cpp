@@ -103,8 +103,18 @@ bool no_rough_dielectric_specular(const Material& m) {
 // The constants with every lobe's weight computed, present or not: the constructor without
 // precomputed constants is the reference that method_limits_test checks lobe_can_scatter()
 // against, and that bsdf_constants_test checks the pruned constructor against.
+void list_present(BsdfConstants& k) {
+    k.present_count = 0;
+    for (int i = 0; i < kLobeCount; ++i) {
+        if (k.present[i]) {
+            k.present_lobes[k.present_count++] = std::uint8_t(i);
+        }
+    }
+}
+
 BsdfConstants every_lobe(BsdfConstants k) {
     k.present.fill(true);
+    list_present(k);
     return k;
 }
 
@@ -185,15 +195,6 @@ AlbedoTables AlbedoTables::compute(const Material& m) {
     return t;
 }
 
-AlbedoTables::Position AlbedoTables::locate(float cos_o) {
-    const float x = std::clamp(cos_o, 0.0f, 1.0f) * kSize - 0.5f;
-    Position at;
-    at.i = std::clamp(int(std::floor(x)), 0, kSize - 1);
-    at.j = std::min(at.i + 1, kSize - 1);
-    at.f = std::clamp(x - float(at.i), 0.0f, 1.0f);
-    return at;
-}
-
 float AlbedoTables::lookup(const std::array<float, kSize>& table, float cos_o) {
     return lookup(table, locate(cos_o));
 }
@@ -212,6 +213,7 @@ BsdfConstants BsdfConstants::compute(const Material& m) {
         k.present[i] = lobe_can_scatter(LobeKind(i), m);
         k.delta[i] = lobe_is_delta(LobeKind(i), m);
     }
+    list_present(k);
     return k;
 }
 
@@ -287,12 +289,14 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
             m_diffuse_part * k.diffuse_transmission * k.diffuse_transmission_average;
     }
 
+    // The absent lobes' weights are +0: they add nothing to the total and keep probability 0.
     float total = 0;
-    for (float x : w) {
-        total += std::max(0.0f, x);
+    for (int j = 0; j < k.present_count; ++j) {
+        total += std::max(0.0f, w[k.present_lobes[j]]);
     }
-    for (int i = 0; i < kLobeCount; ++i) {
-        // max(0, w) / total, without dividing for the absent lobes (0 / total is 0).
+    for (int j = 0; j < k.present_count; ++j) {
+        // max(0, w) / total, without dividing for the lobes of weight 0 (0 / total is 0).
+        const int i = k.present_lobes[j];
         m_probability[i] = total > 0 && w[i] > 0 ? w[i] / total : 0.0f;
     }
 }

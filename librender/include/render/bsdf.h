@@ -52,7 +52,18 @@ struct AlbedoTables {
         int i = 0, j = 0;  ///< the entries on either side
         float f = 0;       ///< weight of entry j
     };
-    static Position locate(float cos_o);
+    /// Inline: returned from a call, the struct's two ints were stored separately and
+    /// reloaded as one 64-bit word, a store-forwarding stall at every hit.
+    static Position locate(float cos_o) {
+        const float x = std::clamp(cos_o, 0.0f, 1.0f) * kSize - 0.5f;
+        Position at;
+        // x >= -0.5, so truncation differs from floor only on (-1, 0), where both clamp to 0
+        // (floor without SSE4.1 is a long instruction sequence).
+        at.i = std::clamp(int(x), 0, kSize - 1);
+        at.j = std::min(at.i + 1, kSize - 1);
+        at.f = std::clamp(x - float(at.i), 0.0f, 1.0f);
+        return at;
+    }
     /// The same as lookup(table, cos_o) for the cos_o that `at` was located from.
     static float lookup(const std::array<float, kSize>& table, Position at) {
         return table[at.i] * (1 - at.f) + table[at.j] * at.f;
@@ -71,6 +82,8 @@ struct BsdfConstants {
     /// lobe_can_scatter() of each lobe: where false, the lobe's weight is never positive, so
     /// it is not computed (its probability is 0 either way).
     std::array<bool, kLobeCount> present{};
+    std::array<std::uint8_t, kLobeCount> present_lobes{};  ///< the present lobes, in order
+    int present_count = 0;
     std::array<bool, kLobeCount> delta{};  ///< lobe_is_delta() of each lobe
 
     static BsdfConstants compute(const Material& material);
