@@ -34,3 +34,6 @@ find_package(Threads REQUIRED)
 
 # toml++ (comp files): Debian ships it as a shared library; its config sets the defines.
 find_package(tomlplusplus 3 CONFIG REQUIRED)
+
+# zstd compresses the path log's sections (format v2); Debian's libzstd-dev ships a CMake config.
+find_package(zstd CONFIG REQUIRED)

@@ -16,13 +16,18 @@ add_library(lpe
     src/parser.cpp
     src/path_key.cpp
     src/path_log.cpp
+    src/path_log_bands.cpp
     src/path_log_io.cpp
+    src/path_log_sections.cpp
+    src/path_log_tables.cpp
     src/path_notation.cpp
     src/presets.cpp
     src/trie.cpp
 )
 add_library(lpe::lpe ALIAS lpe)
 target_include_directories(lpe PUBLIC include PRIVATE src)
-# zlib compresses the path log's sections and checksums them; threads compress its bands.
+# The path log: zstd compresses its sections (format v2), zlib checksums them and inflates
+# version-1 logs, oneTBB compresses and decodes its bands in parallel.
 find_package(ZLIB REQUIRED)
-target_link_libraries(lpe PRIVATE lpe_warnings ZLIB::ZLIB Threads::Threads)
+target_link_libraries(lpe PRIVATE lpe_warnings ZLIB::ZLIB zstd::libzstd_shared TBB::tbb
+    Threads::Threads)

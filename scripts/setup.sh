@@ -8,8 +8,8 @@ packages=(
     libopenimageio-dev openimageio-tools libopenexr-dev openexr
     libopencolorio-dev opencolorio-tools
     libembree-dev libcli11-dev libtbb-dev libtinygltf-dev nlohmann-json3-dev
-    libgtest-dev libbenchmark-dev zlib1g-dev libtomlplusplus-dev fonts-dejavu-core
-    clang-format-14
+    libgtest-dev libbenchmark-dev zlib1g-dev libzstd-dev libtomlplusplus-dev fonts-dejavu-core
+    clang-format-14 zstd
 )
 # Extra tools a script may ask for: `scripts/setup.sh fuzz` adds clang and libFuzzer's runtime.
 if [[ "${1:-}" == "fuzz" ]]; then

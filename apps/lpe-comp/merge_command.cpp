@@ -1,4 +1,5 @@
-// lpe-comp merge A.lpl B.lpl... -o C.lpl: farm splits (sample ranges or crops) into one log.
+// lpe-comp merge A.lpl B.lpl... -o C.lpl: farm splits (sample ranges or crops) into one log. With
+// one input it rewrites that log in the current format version (a version-1 log as version 2).
 #include "commands.h"
 #include "report.h"
 
@@ -44,9 +45,10 @@ void add_merge_command(CLI::App& app, const GlobalOptions&, int& exit_code) {
     auto args = std::make_shared<MergeArgs>();
     CLI::App* sub =
         app.add_subcommand("merge", "Combine path logs of disjoint sample ranges or crops");
-    sub->add_option("logs", args->inputs, "Path logs of the same shot")
+    sub->add_option("logs", args->inputs,
+                    "Path logs of the same shot (one log: rewritten in the current format)")
         ->required()
-        ->expected(2, -1);
+        ->expected(1, -1);
     sub->add_option("-o,--output", args->output, "The merged log")->required();
     sub->callback([args, &exit_code] { exit_code = run_merge(*args); });
 }

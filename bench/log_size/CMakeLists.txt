@@ -7,3 +7,14 @@ endif()
 
 add_executable(deep_exr_compare deep_exr_compare.cpp)
 target_link_libraries(deep_exr_compare PRIVATE lpe::lpe OpenImageIO::OpenImageIO lpe_warnings)
+
+# codec_study compares layouts and codecs for the log's pixel bands (docs/pathlog.md 3.12).
+# libdeflate is optional: without it the study measures zlib and zstd only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE IMPORTED_TARGET libdeflate)
+add_executable(codec_study codec_study.cpp)
+target_link_libraries(codec_study PRIVATE lpe::lpe ZLIB::ZLIB zstd::libzstd_shared lpe_warnings)
+if(LIBDEFLATE_FOUND)
+    target_link_libraries(codec_study PRIVATE PkgConfig::LIBDEFLATE)
+    target_compile_definitions(codec_study PRIVATE LPE_HAVE_LIBDEFLATE)
+endif()

@@ -186,18 +186,19 @@ void compare_entries(const PathLog& got, const PathLog& want, Result& r) {
 }
 
 // The bytes of the .lpl that hold the tables: the signature and the INFO, KIND and KEYS
-// sections (each a 24-byte header, the zlib stream and a 4-byte CRC; docs/pathlog.md).
+// sections (each a 24-byte header, the compressed stream and one or two CRCs; docs/pathlog.md).
 std::size_t lpl_table_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::size_t at = 8, tables = 8;
+    const std::size_t trailer = file.size() > 6 && file[6] == '1' ? 4 : 8;  // v1: one CRC, v2: two
     while (at + 24 <= file.size()) {
         const std::string tag = file.substr(at, 4);
         std::uint64_t stored = 0;
         for (int i = 7; i >= 0; --i) {
             stored = (stored << 8) | std::uint8_t(file[at + 8 + std::size_t(i)]);
         }
-        const std::size_t section = 24 + std::size_t(stored) + 4;
+        const std::size_t section = 24 + std::size_t(stored) + trailer;
         if (tag == "INFO" || tag == "KIND" || tag == "KEYS") {
             tables += section;
         }

@@ -71,9 +71,10 @@ def table_bytes(path):
     """The signature and the INFO, KIND and KEYS sections, as stored in the file."""
     data = Path(path).read_bytes()
     at, total = 8, 8
+    trailer = lpl.trailer_size(lpl.MAGICS[data[:8]])
     while at < len(data):
         tag, _, stored, _ = lpl.SECTION_HEADER.unpack_from(data, at)
-        size = lpl.SECTION_HEADER.size + stored + 4
+        size = lpl.SECTION_HEADER.size + stored + trailer
         total += size if tag in (b"INFO", b"KIND", b"KEYS") else 0
         at += size
     return total

@@ -40,7 +40,7 @@ mkdir -p "$out"
 echo "== build ($build)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLPE_BUILD_TESTS=OFF \
     -DLPE_BUILD_BENCH=ON >/dev/null
-cmake --build "$build" -j 2 --target lpe-render lpe-comp deep_exr_compare
+cmake --build "$build" -j 2 --target lpe-render lpe-comp deep_exr_compare codec_study
 compare="$build/bench/log_size/deep_exr_compare"
 
 echo "== sweep: renders, lpe-comp info and eval"
@@ -72,6 +72,11 @@ rm -f "$out/encoding.csv"
 encode=("$out"/logs/size_*_s1024_*_k4.lpl "$out"/logs/size_*_s1024_*_kfull.lpl)
 if [[ ${#encode[@]} -gt 0 ]]; then
     python3 "$here/encoding_study.py" --out "$out" "${encode[@]}"
+fi
+
+echo "== layouts and codecs of the pixel bands (format v2's choice)"
+if [[ ${#encode[@]} -gt 0 ]]; then
+    "$build/bench/log_size/codec_study" --repeat 3 "${encode[@]}" >"$out/codec.csv"
 fi
 
 echo "== damage: flipped bytes and truncations"

@@ -1,6 +1,8 @@
 // Building path logs from render tiles, merging logs, and evaluating expressions over them.
 #include "lpe/path_log.h"
 
+#include "path_log_bands.h"
+
 #include "lpe/check.h"
 #include "lpe/path_notation.h"
 
@@ -247,16 +249,24 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
     log.offsets.assign(pixels + 1, 0);
     log.entry_keys.reserve(entries);
     log.entry_values.reserve(entries);
+    std::vector<std::pair<std::uint32_t, LogValue>> pixel;
     for (std::size_t p = 0; p < pixels; ++p) {
         log.offsets[p] = log.entry_keys.size();
         const auto [t, local] = by_pixel[p];
         if (t == tiles.size()) {
             continue;
         }
+        // A pixel's entries in increasing global key id (a tile holds each key once per pixel).
         const PathLogTile& tile = tiles[t];
+        pixel.clear();
         for (std::size_t e = tile.pixel_begin[local]; e < tile.pixel_begin[local + 1]; ++e) {
-            log.entry_keys.push_back(global[t][tile.entries[e].first]);
-            log.entry_values.push_back(tile.entries[e].second);
+            pixel.emplace_back(global[t][tile.entries[e].first], tile.entries[e].second);
+        }
+        std::sort(pixel.begin(), pixel.end(),
+                  [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& [key, value] : pixel) {
+            log.entry_keys.push_back(key);
+            log.entry_values.push_back(value);
         }
     }
     log.offsets[pixels] = log.entry_keys.size();
@@ -415,7 +425,8 @@ Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs) {
                             "one step at a time"});
     }
 
-    // Sum entries by key per pixel of the merged window, keys in first-seen order.
+    // Gather the entries of each pixel of the merged window, keys renumbered in first-seen order,
+    // then sort each pixel by key and sum repeated keys.
     std::map<std::string, std::uint32_t> ids;
     std::vector<std::string> encoded;
     const std::size_t width = std::size_t(info.window_width());
@@ -438,17 +449,12 @@ Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs) {
             auto& entries = pixels[y * width + x];
             alpha[y * width + x] += l.alpha[p];
             for (std::uint64_t e = l.offsets[p]; e < l.offsets[p + 1]; ++e) {
-                const std::uint32_t id = remap[l.entry_keys[e]];
-                const LogValue& v = l.entry_values[e];
-                auto found = std::find_if(entries.begin(), entries.end(),
-                                          [&](const auto& entry) { return entry.first == id; });
-                if (found == entries.end()) {
-                    entries.emplace_back(id, v);
-                } else {
-                    found->second.r += v.r, found->second.g += v.g, found->second.b += v.b;
-                }
+                entries.emplace_back(remap[l.entry_keys[e]], l.entry_values[e]);
             }
         }
+    }
+    for (auto& entries : pixels) {
+        log_io::canonicalize_pixel(entries);  // sums repeated keys in the order of the logs
     }
     PathLog merged;
     merged.info = std::move(info);

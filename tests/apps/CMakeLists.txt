@@ -127,6 +127,15 @@ lpe_log_cli_test(log_eval_not_a_log 2 eval ${CMAKE_CURRENT_SOURCE_DIR}/inputs/no
 lpe_log_cli_test(log_merge 0 merge small.lpl more.lpl -o merged.lpl)
 lpe_log_cli_test(log_merge_mismatch 2 merge small.lpl other_k.lpl -o never.lpl)
 lpe_log_cli_test(log_merge_overlap 2 merge small.lpl small.lpl -o never.lpl)
+# One log merged alone is rewritten in the current format: a committed version-1 log as version 2,
+# the same 1590 entries.
+set(V1_LOG ${PROJECT_SOURCE_DIR}/tests/unit/render/data/cornell_12x20_v1.lpl)
+add_test(NAME cli.log_merge_rewrites_v1 COMMAND $<TARGET_FILE:lpe-comp> merge ${V1_LOG} -o from_v1.lpl)
+add_test(NAME cli.log_info_rewritten_v1 COMMAND $<TARGET_FILE:lpe-comp> info from_v1.lpl)
+set_tests_properties(cli.log_merge_rewrites_v1 PROPERTIES FIXTURES_SETUP rewritten_v1
+                     LABELS "diagnostics")
+set_tests_properties(cli.log_info_rewritten_v1 PROPERTIES FIXTURES_REQUIRED rewritten_v1
+    LABELS "diagnostics" PASS_REGULAR_EXPRESSION "keys:         228 .*entries:      1590;")
 add_test(NAME cli.log_layers_back_to_beauty
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/back_to_beauty.sh small_layers.exr 1e-5
                  emission lighting gi specular reflection refraction sss)

@@ -39,7 +39,8 @@ struct PathLogInfo {
 };
 
 /// A whole log in memory. Pixels of the window in row order; pixel p's entries are
-/// [offsets[p], offsets[p + 1]).
+/// [offsets[p], offsets[p + 1]), in increasing key id (each key at most once per pixel): the
+/// order assemble_log, merge_path_logs and read_path_log give, and the file stores.
 struct PathLog {
     PathLogInfo info;
     std::vector<PathKey> keys;
@@ -147,15 +148,17 @@ private:
 /// order, so the log is the same for any thread count).
 PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles);
 
-/// Writes the log (temporary file, then rename), compressing its bands on up to `nthreads`
-/// threads (0: all cores); the bytes are the same for any thread count. Returns the errors,
-/// empty on success.
+/// Writes the log in format version 2 (temporary file, then rename), compressing its bands on
+/// up to `nthreads` threads (0: all cores); the bytes are the same for any thread count. A pixel
+/// whose entries are not in increasing key order is written sorted, repeated keys summed.
+/// Returns the errors, empty on success.
 std::vector<Diagnostic> write_path_log(const PathLog& log,
                                        const std::string& path,
                                        int nthreads = 0);
-/// Reads and validates a log: any truncation, corruption or inconsistency is an error naming
-/// what is wrong and where.
-Expected<PathLog> read_path_log(const std::string& path);
+/// Reads and validates a log of format version 1 or 2: any truncation, corruption or
+/// inconsistency is an error naming what is wrong and where. The bands are inflated and decoded
+/// on up to `nthreads` threads (0: all cores); the log read is the same for any thread count.
+Expected<PathLog> read_path_log(const std::string& path, int nthreads = 0);
 /// Whether the file starts like a path log (its magic), to tell logs from EXRs by their bytes.
 bool is_path_log_file(const std::string& path);
 

@@ -1,6 +1,6 @@
 // The path log end to end: AOVs evaluated from the log equal the render-time AOVs wherever the
 // log certifies them, ambiguity is reported and resolved by a longer prefix, farm splits merge
-// into the single render, and damaged files are refused.
+// into the single render. The file itself is path_log_file_test.cpp's.
 #include "lpe/path_log.h"
 
 #include "test_scenes.h"
@@ -9,11 +9,6 @@
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <random>
 
 namespace lpe::render {
 namespace {
@@ -186,86 +181,6 @@ TEST(PathLogTest, MismatchedShotsAreRefused) {
     Expected<PathLog> overlapping = merge_path_logs({first, first});
     ASSERT_FALSE(overlapping.has_value());
     EXPECT_NE(overlapping.errors().front().message.find("overlap"), std::string::npos);
-}
-
-std::string temporary_path(const std::string& name) {
-    return (std::filesystem::temp_directory_path() / ("lpe_path_log_test_" + name)).string();
-}
-
-TEST(PathLogTest, FilesRoundTrip) {
-    const RenderedFrame f = render_logged(3, small());
-    const std::string path = temporary_path("round_trip.lpl");
-    ASSERT_TRUE(write_path_log(f.log, path).empty());
-    Expected<PathLog> back = read_path_log(path);
-    ASSERT_TRUE(back.has_value()) << back.errors().front().message;
-    EXPECT_EQ(back->keys.size(), f.log.keys.size());
-    EXPECT_EQ(back->entry_keys, f.log.entry_keys);
-    EXPECT_EQ(back->offsets, f.log.offsets);
-    EXPECT_EQ(back->info.kinds.size(), f.log.info.kinds.size());
-    expect_equal_images(f.beauty, log_beauty(*back), back->info, "read back");
-    std::filesystem::remove(path);
-}
-
-TEST(PathLogTest, FilesAreTheSameBytesForAnyWriterThreadCount) {
-    // The bands are compressed in parallel; each is its own zlib stream, so the file may not
-    // depend on how many threads wrote it.
-    RenderSettings s = small();
-    s.height = 3 * 16 + 5;  // four bands, the last one short
-    const RenderedFrame f = render_logged(3, s);
-    auto bytes_written = [&](int threads) {
-        const std::string path = temporary_path("threads_" + std::to_string(threads) + ".lpl");
-        EXPECT_TRUE(write_path_log(f.log, path, threads).empty());
-        std::ifstream in(path, std::ios::binary);
-        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        in.close();
-        std::filesystem::remove(path);
-        return bytes;
-    };
-    const std::string one = bytes_written(1);
-    ASSERT_FALSE(one.empty());
-    for (int threads : {2, 3, 8, 0}) {
-        EXPECT_EQ(bytes_written(threads), one) << threads << " threads";
-    }
-}
-
-TEST(PathLogTest, DamagedFilesAreRefusedNeverMisread) {
-    RenderSettings s = small();
-    s.width = 16;
-    s.height = 16;
-    s.sample_end = 4;
-    const RenderedFrame f = render_logged(3, s);
-    const std::string path = temporary_path("damaged.lpl");
-    ASSERT_TRUE(write_path_log(f.log, path).empty());
-    std::ifstream in(path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    auto read_bytes = [&](const std::string& data) {
-        std::ofstream out(path, std::ios::binary | std::ios::trunc);
-        out.write(data.data(), std::streamsize(data.size()));
-        out.close();
-        return read_path_log(path);
-    };
-    // Every truncation is an error.
-    std::mt19937 rng(11);
-    for (int i = 0; i < 200; ++i) {
-        const std::size_t length = rng() % bytes.size();
-        Expected<PathLog> log = read_bytes(bytes.substr(0, length));
-        EXPECT_FALSE(log.has_value()) << "truncated to " << length << " bytes";
-    }
-    // Every flipped bit is an error (checksums, lengths and structure all checked).
-    for (int i = 0; i < 300; ++i) {
-        std::string copy = bytes;
-        const std::size_t at = rng() % copy.size();
-        copy[at] = char(copy[at] ^ (1 << (rng() % 8)));
-        Expected<PathLog> log = read_bytes(copy);
-        EXPECT_FALSE(log.has_value()) << "bit flipped at byte " << at;
-        if (!log.has_value()) {
-            EXPECT_NE(log.errors().front().message.find(path), std::string::npos);
-        }
-    }
-    // The original still reads.
-    EXPECT_TRUE(read_bytes(bytes).has_value());
-    std::filesystem::remove(path);
 }
 
 }  // namespace
