@@ -36,6 +36,14 @@ const char* integrator_name(IntegratorKind kind) {
 
 namespace {
 
+// Russian roulette starts once a path has this many scattering vertices (Mitsuba 3's default
+// rr_depth is also 5). Measured on the peers' Cornell box and examples/cornell (sobol sampler, max
+// depth 8): starting at 3, 4, 5 or never, the render() instructions times the squared relative
+// error, i.e. the time to a given error, were 174, 154, 145 and 153 on the first (5 beats 3 by
+// 1.2x) and 15.0 against 13.8 (3 against 5) on the second. At 3, too many paths died while
+// they still carried most of their light.
+constexpr int kRouletteFromVertex = 5;
+
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 float power_heuristic(float a, float b) {
@@ -366,7 +374,7 @@ void trace_sample(const RenderContext& c,
         }
 
         // Russian roulette after a few bounces, keeping the estimate unbiased.
-        if (path.scattering_vertices >= 3) {
+        if (path.scattering_vertices >= kRouletteFromVertex) {
             const float q = std::min(0.95f, path.throughput.max_component());
             if (sampler.next_1d() >= q) {
                 break;

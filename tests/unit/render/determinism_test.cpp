@@ -109,8 +109,11 @@ BatchMean batch_mean(IntegratorKind integrator, const char* expression) {
         s.width = 16;
         s.height = 12;
         s.integrator = integrator;
-        s.sample_begin = b * 16;
-        s.sample_end = (b + 1) * 16;
+        // Batches by seed, not by sample range: ranges of one scrambled Sobol sequence are
+        // correlated, so their spread would not be the error of their mean.
+        s.seed = 1000 + std::uint64_t(b);
+        s.sample_begin = 0;
+        s.sample_end = 16;
         const RenderedFrame f = render_room(s, aovs);
         means.push_back(testing::image_mean(f, 0).mean);
     }

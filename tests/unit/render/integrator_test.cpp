@@ -194,6 +194,11 @@ TEST(IntegratorTest, ImageEnvironmentFurnace) {
 }
 
 // With a non-uniform sky, light sampling (importance-sampled image) and BSDF sampling must agree.
+// The batches are sample ranges of one render, which are independent estimates only with
+// independent random numbers: batches of one scrambled Sobol sequence are correlated, so their
+// spread is not the error of their mean. (With Sobol points, BSDF sampling of this smooth sky
+// gains so much that the two estimators' errors come out about equal; that is the sampler's
+// merit, not the light sampler's fault.)
 TEST(IntegratorTest, ImageEnvironmentIntegratorsAgree) {
     Scene scene = furnace(testing::diffuse(0.8f));
     scene.environment.color = Rgb(0.0f);
@@ -204,6 +209,7 @@ TEST(IntegratorTest, ImageEnvironmentIntegratorsAgree) {
             RenderSettings s = furnace_settings();
             s.width = s.height = 12;
             s.integrator = integrator;
+            s.sampler = SamplerKind::Independent;
             s.sample_begin = b * 32;
             s.sample_end = (b + 1) * 32;
             means.push_back(image_mean(render_or_die(scene, s, {}), -1).mean);

@@ -48,6 +48,7 @@ struct Measured {
     double standard_error = 0;  ///< of `mean`, from the per-pixel variances
     std::uint64_t invalid = 0;  ///< contributions the integrator dropped as NaN or infinite
     std::string not_finite;     ///< the first output holding NaN or infinity ("" when none)
+    double samples = 0;         ///< camera samples behind `mean` (pixels times spp)
 };
 
 bool finite(Rgb c) {
@@ -120,6 +121,7 @@ Measured measure(const Scene& scene,
     m.mean = beauty.mean;
     const double pixels = double(f.width) * double(f.height);
     m.standard_error = std::sqrt(beauty.variance) / pixels;
+    m.samples = pixels * f.samples;
     for (const std::string& bad :
          {first_not_finite(f.beauty, "beauty"), first_not_finite(f.beauty_squares, "squares"),
           first_not_finite(f.alpha, "alpha"), first_not_finite(f.depth, "depth"),
@@ -147,11 +149,20 @@ Measured measure(const Scene& scene,
     return m;
 }
 
+// What the standard error estimated from the samples cannot see: an event of probability p
+// that no sample happened to hit (rays missing a huge light, whose share is 8e-5 at size 100).
+// With N samples and no hit, p < 3 / N at 95 % confidence (the "rule of three"), so the
+// estimate may be off by up to 3 / N of its value without the samples showing any variance.
+double unseen_event_slack(const Measured& m, double bound) {
+    return m.samples > 0 ? 3.0 / m.samples * std::abs(bound) : 0.0;
+}
+
 // The checks every sweep makes, plus the energy bound: mean <= bound + z SE (+ float slack).
 void expect_stable(const Measured& m, double bound, double z, const std::string& what) {
     EXPECT_EQ(m.not_finite, "") << what << ": NaN or infinity in an output";
     EXPECT_EQ(m.invalid, 0u) << what << ": NaN or infinite contributions";
-    EXPECT_LE(m.mean, bound + z * m.standard_error + 1e-5 * std::abs(bound))
+    EXPECT_LE(m.mean,
+              bound + z * m.standard_error + 1e-5 * std::abs(bound) + unseen_event_slack(m, bound))
         << what << " gains energy (standard error " << m.standard_error << ")";
     // The estimate and its standard error, in the test's log and its XML report.
     std::printf("  %-64s %.6g +- %.3g\n", what.c_str(), m.mean, m.standard_error);
@@ -162,7 +173,8 @@ void expect_stable(const Measured& m, double bound, double z, const std::string&
 // Both sides: the estimate agrees with an analytic answer.
 void expect_agrees(const Measured& m, double expected, double z, const std::string& what) {
     expect_stable(m, expected, z, what);
-    EXPECT_GE(m.mean, expected - z * m.standard_error - 1e-5 * std::abs(expected))
+    EXPECT_GE(m.mean, expected - z * m.standard_error - 1e-5 * std::abs(expected)
+                          - unseen_event_slack(m, expected))
         << what << " loses energy (standard error " << m.standard_error << ")";
 }
 
