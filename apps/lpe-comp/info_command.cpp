@@ -43,6 +43,7 @@ int run_info(const std::string& path, const GlobalOptions& options) {
                   << "], \"prefix_length\": " << i.prefix_length
                   << ", \"max_depth\": " << i.max_depth
                   << ", \"integrator\": " << json_string(i.integrator)
+                  << ", \"sampler\": " << json_string(i.sampler)
                   << ", \"scene\": " << json_string(i.scene) << ", \"keys\": " << log->keys.size()
                   << ", \"exact_keys\": " << exact_keys
                   << ", \"entries\": " << log->entry_keys.size()
@@ -61,8 +62,8 @@ int run_info(const std::string& path, const GlobalOptions& options) {
               << i.y0 << " to " << i.x1 << "," << i.y1 << "\n"
               << "samples:      " << i.sample_begin << ":" << i.sample_end << " (" << i.samples()
               << " per pixel)\n"
-              << "settings:     " << i.integrator << ", max depth " << i.max_depth << ", seed "
-              << i.seed << "\n"
+              << "settings:     " << i.integrator << ", " << i.sampler << " sampler, max depth "
+              << i.max_depth << ", seed " << i.seed << "\n"
               << "key prefix:   K = " << i.prefix_length << "\n"
               << "keys:         " << log->keys.size() << " (" << exact_keys
               << " exact full signatures)\n"

@@ -341,6 +341,7 @@ std::vector<std::pair<std::string, std::string>> shot_fields(const PathLogInfo& 
             {"prefix length K", std::to_string(i.prefix_length)},
             {"max depth", std::to_string(i.max_depth)},
             {"integrator", i.integrator},
+            {"sampler", i.sampler},
             {"seed", std::to_string(i.seed)},
             {"vertex kinds", kinds},
             {"camera kind", std::to_string(i.camera)}};

@@ -36,6 +36,7 @@ std::string info_payload(const PathLogInfo& i, int version) {
         << "samples=" << i.sample_begin << ":" << i.sample_end << "\n"
         << "prefix_length=" << i.prefix_length << "\nmax_depth=" << i.max_depth << "\n"
         << "seed=" << i.seed << "\nintegrator=" << i.integrator << "\n"
+        << "sampler=" << i.sampler << "\n"
         << "camera_kind=" << i.camera << "\nscene=" << i.scene << "\n";
     return out.str();
 }
@@ -112,6 +113,10 @@ bool parse_info(const std::string& path,
     parse_int(fields["seed"], seed);
     info.seed = std::uint64_t(seed);
     info.integrator = fields["integrator"];
+    // Logs written before the field existed: v1 renders all drew independent numbers, and v2
+    // came after the Sobol sampler became the default.
+    const auto sampler = fields.find("sampler");
+    info.sampler = sampler != fields.end() ? sampler->second : v[0] == 1 ? "independent" : "sobol";
     info.scene = fields["scene"];
     if (v[1] <= 0 || v[2] <= 0 || v[1] > 65536 || v[2] > 65536 || info.x0 < 0 || info.y0 < 0
         || info.x1 > info.width || info.y1 > info.height || info.x0 >= info.x1 || info.y0 >= info.y1

@@ -203,6 +203,7 @@ Expected<RenderedFrame> render(const Scene& scene,
         info.max_depth = settings.max_depth;
         info.seed = settings.seed;
         info.integrator = integrator_name(settings.integrator);
+        info.sampler = sampler_name(settings.sampler);
         info.scene = settings.scene_name;
         info.camera = events.camera();
         info.kinds = events.kinds();

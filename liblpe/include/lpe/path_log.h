@@ -28,6 +28,7 @@ struct PathLogInfo {
     int max_depth = 0;
     std::uint64_t seed = 0;
     std::string integrator;
+    std::string sampler;  ///< "sobol" or "independent"
     std::string scene;
     KindId camera = 0;
     VertexKindTable kinds;

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace lpe::render {
 namespace {
 
@@ -181,6 +183,27 @@ TEST(PathLogTest, MismatchedShotsAreRefused) {
     Expected<PathLog> overlapping = merge_path_logs({first, first});
     ASSERT_FALSE(overlapping.has_value());
     EXPECT_NE(overlapping.errors().front().message.find("overlap"), std::string::npos);
+    // Disjoint samples of another sample pattern: not the log one render would have written.
+    RenderSettings independent = b;
+    independent.sampler = SamplerKind::Independent;
+    Expected<PathLog> other_sampler = merge_path_logs({first, render_logged(3, independent).log});
+    ASSERT_FALSE(other_sampler.has_value());
+    EXPECT_NE(other_sampler.errors().front().message.find("sampler"), std::string::npos);
+}
+
+TEST(PathLogTest, SamplerIsRecordedAndReadBack) {
+    for (SamplerKind kind : {SamplerKind::Sobol, SamplerKind::Independent}) {
+        RenderSettings s = small();
+        s.sampler = kind;
+        const PathLog log = render_logged(3, s).log;
+        EXPECT_EQ(log.info.sampler, sampler_name(kind));
+        const std::string file = ::testing::TempDir() + "sampler_" + sampler_name(kind) + ".lpl";
+        ASSERT_TRUE(write_path_log(log, file).empty());
+        Expected<PathLog> read = read_path_log(file);
+        ASSERT_TRUE(read.has_value()) << read.errors().front().message;
+        EXPECT_EQ(read->info.sampler, sampler_name(kind));
+        std::remove(file.c_str());
+    }
 }
 
 }  // namespace
