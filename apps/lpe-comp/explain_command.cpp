@@ -60,6 +60,10 @@ int run_explain(const ExplainArgs& args, const GlobalOptions& options) {
               << "automaton:   " << counted(compiled->dfa().state_count(), "state") << " over "
               << counted(compiled->classes().size(), "vertex class") << " ("
               << analyzer->language(0).state_count() << " inside well-formed paths)\n";
+    if (args.count == 0) {
+        std::cout << "matches:     not listed (-n 0)\n";
+        return kExitSuccess;
+    }
     if (paths.empty()) {
         std::cout << "matches:     no well-formed path (C, then R/T/V vertices, then one L/O/B)\n";
         return kExitSuccess;

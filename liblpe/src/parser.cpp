@@ -3,6 +3,7 @@
 
 #include "lexer.h"
 
+#include <algorithm>
 #include <optional>
 
 namespace lpe {
@@ -308,7 +309,9 @@ private:
         // Label items right after a vertex qualify it: R'1' is <R.'1'>.
         bool qualified = false;
         while (starts_label_item()) {
+            const std::size_t label_start = m_pos;
             const LabelTest test = parse_label_item();
+            warn_if_camera_label(node.predicate, test, label_start);
             for (VertexTest& t : node.predicate.any_of) {
                 t.labels.push_back(test);
             }
@@ -319,6 +322,28 @@ private:
         }
         node.span = join(m_tokens[first].span, m_tokens[m_pos - 1].span);
         return node;
+    }
+
+    // C'cube' labels the camera, which never carries a label (V-Ray and lpe-render give labels
+    // to surfaces and lights): the item matches no path. Users who write it almost always mean
+    // the next vertex, C.'cube'.
+    void warn_if_camera_label(const VertexPredicate& vertex,
+                              const LabelTest& test,
+                              std::size_t label_start) {
+        const bool camera_only = std::all_of(
+            vertex.any_of.begin(), vertex.any_of.end(),
+            [](const VertexTest& t) { return t.events == event_bit(EventType::Camera); });
+        if (!camera_only || test.mode != LabelTest::Mode::AnyOf) {
+            return;
+        }
+        const SourceSpan labels = join(m_tokens[label_start].span, m_tokens[m_pos - 1].span);
+        const std::string text(m_source.substr(labels.offset, labels.length));
+        m_warnings.push_back(
+            Diagnostic{Severity::Warning,
+                       ErrorKind::NeverMatches,
+                       text + " right after C labels the camera, and the camera carries no labels",
+                       labels,
+                       {"for the vertex after the camera, write C." + text}});
     }
 
     // Whether a `closer` token comes anywhere after the current one.

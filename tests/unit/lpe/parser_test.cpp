@@ -160,6 +160,21 @@ TEST(ParserTest, ImpossibleTuplesWarn) {
     EXPECT_TRUE(parse_expression("C<RD>L").warnings().empty());
 }
 
+TEST(ParserTest, LabelsOnTheCameraWarn) {
+    Expected<Expression> parsed = parse_expression("C'cube'.*L");
+    ASSERT_TRUE(parsed.has_value());
+    ASSERT_EQ(parsed.warnings().size(), 1u);
+    EXPECT_EQ(parsed.warnings()[0].kind, ErrorKind::NeverMatches);
+    EXPECT_EQ(parsed.warnings()[0].span.offset, 1u);
+    EXPECT_EQ(parsed.warnings()[0].span.length, 6u);
+    EXPECT_NE(parsed.warnings()[0].notes.at(0).find("C.'cube'"), std::string::npos);
+    // The camera with no such label, and labels on any other vertex, are fine.
+    EXPECT_TRUE(parse_expression("C[^'cube'].*L").warnings().empty());
+    EXPECT_TRUE(parse_expression("C.'cube'.*L").warnings().empty());
+    EXPECT_TRUE(parse_expression("CR'cube'L").warnings().empty());
+    EXPECT_TRUE(parse_expression("C<RD'cube'>L").warnings().empty());
+}
+
 TEST(ParserTest, ErrorsPointAtTheOffendingToken) {
     struct Case {
         const char* source;
