@@ -493,40 +493,44 @@ LobeSample SurfaceBsdf::sample(LobeKind lobe, float u1, float u2) const {
         }
         return s;
     }
+    // The direction stays in registers until the end: written into s and read back in pieces,
+    // it cost two store-forwarding stalls per sample.
+    Vec3 wi;
     switch (lobe) {
         case LobeKind::Diffuse:
         case LobeKind::Sheen:
-            s.wi = sample_cosine_hemisphere(u1, u2);
+            wi = sample_cosine_hemisphere(u1, u2);
             break;
         case LobeKind::DiffuseTransmission: {
             const Vec3 w = sample_cosine_hemisphere(u1, u2);
-            s.wi = {w.x, w.y, -w.z};
+            wi = {w.x, w.y, -w.z};
             break;
         }
         case LobeKind::Specular:
         case LobeKind::Coat: {
             const float alpha =
                 lobe == LobeKind::Coat ? m.clearcoat_roughness * m.clearcoat_roughness : m_alpha;
-            s.wi = reflect(m_wo, Ggx(alpha).sample_visible(m_wo, u1, u2));
+            wi = reflect(m_wo, Ggx(alpha).sample_visible(m_wo, u1, u2));
             break;
         }
         case LobeKind::Transmission: {
             const Vec3 h = Ggx(m_alpha).sample_visible(m_wo, u1, u2);
             if (m.thin_walled) {
                 const Vec3 r = reflect(m_wo, h);
-                s.wi = {r.x, r.y, -r.z};
-            } else if (!refract(m_wo, h, m_eta, s.wi)) {
+                wi = {r.x, r.y, -r.z};
+            } else if (!refract(m_wo, h, m_eta, wi)) {
                 return s;
             }
             break;
         }
     }
-    s.pdf = pdf(lobe, s.wi);
-    if (s.pdf <= 0) {
-        s.pdf = 0;
-        return s;
+    s.wi = wi;
+    const float pdf_wi = pdf(lobe, wi);
+    if (pdf_wi <= 0) {
+        return s;  // pdf 0, weight black
     }
-    s.weight = eval(lobe, s.wi) * (std::abs(s.wi.z) / s.pdf);
+    s.pdf = pdf_wi;
+    s.weight = eval(lobe, wi) * (std::abs(wi.z) / pdf_wi);
     return s;
 }
 

@@ -163,11 +163,13 @@ private:
 };
 
 // Next-event estimation at one vertex: one light sample, evaluated through every non-singular
-// lobe, each lobe its own contribution with its own event.
+// lobe, each lobe its own contribution with its own event. p is the shading point, ng its unit
+// geometric normal on the viewer's side.
 void estimate_direct(const RenderContext& c,
                      Recorder& recorder,
                      const PathState& path,
-                     const SurfacePoint& sp,
+                     Vec3 p,
+                     Vec3 ng,
                      const Frame& frame,
                      const SurfaceBsdf& bsdf,
                      std::size_t mesh,
@@ -175,7 +177,7 @@ void estimate_direct(const RenderContext& c,
     LightSample ls;
     const float u_choice = sampler.next_1d();
     const Sample2 u = sampler.next_2d();
-    if (!c.lights->sample(sp.p, u_choice, u.u, u.v, ls) || ls.pdf <= 0 || ls.radiance.is_black()) {
+    if (!c.lights->sample(p, u_choice, u.u, u.v, ls) || ls.pdf <= 0 || ls.radiance.is_black()) {
         return;
     }
     const Vec3 wi = frame.to_local(ls.wi);
@@ -191,14 +193,14 @@ void estimate_direct(const RenderContext& c,
         }
         if (!visible_known) {
             // The shadow ray runs from the offset origin to the sampled point and stops just
-            // short of it. Measured from sp.p instead, the offset (up to 1e-4 towards the
+            // short of it. Measured from p instead, the offset (up to 1e-4 towards the
             // light) outran the 1e-4 relative margin for lights nearer than about one unit,
             // and the ray hit the light's own surface: such lights lit nothing by NEE.
-            const Vec3 origin = offset_origin(sp.p, sp.ng, ls.wi);
+            const Vec3 origin = offset_origin(p, ng, ls.wi);
             Vec3 shadow_wi = ls.wi;
             float t_max = kInfinity;
             if (!std::isinf(ls.distance)) {
-                const Vec3 to_light = sp.p + ls.wi * ls.distance - origin;
+                const Vec3 to_light = p + ls.wi * ls.distance - origin;
                 const float length = std::sqrt(dot(to_light, to_light));
                 shadow_wi = to_light / length;
                 t_max = length * (1 - 1e-4f);
@@ -343,9 +345,9 @@ void trace_sample(const RenderContext& c,
 
         // Next-event estimation.
         if (sample_lights) {
-            SurfacePoint view_side = sp;
-            view_side.ng = ng_view;
-            estimate_direct(c, recorder, path, view_side, frame, bsdf, hit.mesh, sampler);
+            // The shading point with the normal on the viewer's side, passed as two vectors:
+            // a copy of the whole SurfacePoint was a store-forwarding stall at every hit.
+            estimate_direct(c, recorder, path, sp.p, ng_view, frame, bsdf, hit.mesh, sampler);
         }
 
         // Sample a lobe and a direction; the lobe is the vertex's event.
