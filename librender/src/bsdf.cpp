@@ -290,6 +290,14 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
     }
 
     // The absent lobes' weights are +0: they add nothing to the total and keep probability 0.
+    if (k.present_count == 1) {
+        // One lobe (a Lambertian surface, say): the total is the weight itself, and w / w is
+        // exactly 1 for finite w > 0, so only an infinite weight is divided (to the same NaN).
+        const int i = k.present_lobes[0];
+        const float x = w[i];
+        m_probability[i] = x > 0 ? (std::isinf(x) ? x / x : 1.0f) : 0.0f;
+        return;
+    }
     float total = 0;
     for (int j = 0; j < k.present_count; ++j) {
         total += std::max(0.0f, w[k.present_lobes[j]]);

@@ -91,5 +91,32 @@ TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
     EXPECT_GT(pruned, 500);  // the pruning has something to skip
 }
 
+// A Lambertian material has one lobe, whose probability the pruned constructor sets without
+// dividing: the same bits as w / total for every weight, infinite and NaN included.
+TEST(BsdfConstantsTest, OneLobeProbabilityMatchesTheDivision) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    int one_lobe = 0;
+    for (float base : {0.5f, 1e-30f, 0.0f, -1.0f, inf, nan}) {
+        Material m;
+        m.base_color = Rgb(base);
+        m.specular = 0;
+        m.roughness = 1;
+        const AlbedoTables tables = AlbedoTables::compute(m);
+        const BsdfConstants constants = BsdfConstants::compute(m);
+        if (constants.present_count != 1) {
+            continue;  // black or negative: no lobe at all
+        }
+        ++one_lobe;
+        const Vec3 wo = normalize(Vec3{0.3f, 0, 1});
+        const SurfaceBsdf reference(m, tables, m.base_color, wo, true);
+        const SurfaceBsdf pruned_bsdf(m, tables, constants, m.base_color, wo, true);
+        EXPECT_EQ(bits(reference.lobe_probability(LobeKind::Diffuse)),
+                  bits(pruned_bsdf.lobe_probability(LobeKind::Diffuse)))
+            << "base colour " << base;
+    }
+    EXPECT_EQ(one_lobe, 4);
+}
+
 }  // namespace
 }  // namespace lpe::render
