@@ -82,6 +82,7 @@ LightSampler::LightSampler(const Scene& scene, const EventTable& events)
         m_environment_map = Distribution2D(w, image.width, image.height);
     }
     m_choices = int(scene.lights.size()) + (m_has_area ? 1 : 0) + (m_has_environment ? 1 : 0);
+    m_choice_probability = m_choices > 0 ? 1.0f / float(m_choices) : 0.0f;
 }
 
 Rgb LightSampler::emitted(std::size_t mesh, float u, float v, bool front) const {
@@ -110,7 +111,7 @@ float LightSampler::pdf_environment(Vec3 d) const {
     if (!m_has_environment) {
         return 0;
     }
-    const float choice = 1.0f / float(m_choices);
+    const float choice = m_choice_probability;
     if (!m_scene.environment.image) {
         return choice / (4 * kPi);
     }
@@ -135,7 +136,7 @@ float LightSampler::pdf_area_light(
     if (area <= 0 || cos_light <= 0) {
         return 0;
     }
-    const float choice = 1.0f / float(m_choices);
+    const float choice = m_choice_probability;
     const float p_triangle = m_triangle_choice.probability(m_triangle_index[mesh] + triangle);
     return choice * p_triangle / area * d2 / cos_light;
 }
@@ -145,7 +146,7 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
         return false;
     }
     int choice = std::min(int(u_choice * float(m_choices)), m_choices - 1);
-    const float p_choice = 1.0f / float(m_choices);
+    const float p_choice = m_choice_probability;
     const int punctual = int(m_scene.lights.size());
 
     if (choice < punctual) {

@@ -45,7 +45,8 @@ public:
 private:
     const Scene& m_scene;
     const EventTable& m_events;
-    int m_choices = 0;  ///< punctual lights + area group + environment
+    int m_choices = 0;               ///< punctual lights + area group + environment
+    float m_choice_probability = 0;  ///< 1 / m_choices, divided once
     bool m_has_area = false;
     bool m_has_environment = false;
     /// An emissive triangle with what sampling a point on it and its density need, computed
