@@ -17,6 +17,7 @@ add_library(lpe
     src/path_key.cpp
     src/path_log.cpp
     src/path_log_bands.cpp
+    src/path_log_eval.cpp
     src/path_log_io.cpp
     src/path_log_sections.cpp
     src/path_log_tables.cpp
@@ -27,7 +28,8 @@ add_library(lpe
 add_library(lpe::lpe ALIAS lpe)
 target_include_directories(lpe PUBLIC include PRIVATE src)
 # The path log: zstd compresses its sections (format v2), zlib checksums them and inflates
-# version-1 logs, oneTBB compresses and decodes its bands in parallel.
+# version-1 logs, oneTBB compresses and decodes its bands in parallel and evaluates expressions
+# over its pixel rows.
 find_package(ZLIB REQUIRED)
 target_link_libraries(lpe PRIVATE lpe_warnings ZLIB::ZLIB zstd::libzstd_shared TBB::tbb
     Threads::Threads)

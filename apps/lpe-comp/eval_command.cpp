@@ -74,23 +74,35 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
                          "kinds)\n";
         }
     }
-    const std::vector<LogValue> beauty = log_beauty(*log);
-    const double beauty_luminance = total_luminance(beauty);
-    std::vector<comp::ExrLayer> layers;
-    std::vector<LogAov> results;
+    // Compile every layer first, then evaluate them all in one pass over the log.
+    std::vector<CompiledExpression> compiled;
+    std::vector<std::string> sources;
+    compiled.reserve(named.size());
+    sources.reserve(named.size());
     for (NamedExpression& aov : named) {
-        const std::string source = aov.expression.source;
-        Expected<CompiledExpression> compiled =
+        const std::string& source = sources.emplace_back(aov.expression.source);
+        Expected<CompiledExpression> c =
             CompiledExpression::compile(std::move(aov.expression), state_limit(options.max_states));
-        if (!compiled) {
-            print_diagnostics("--aov " + aov.name, source, compiled.errors());
+        if (!c) {
+            print_diagnostics("--aov " + aov.name, source, c.errors());
             return kExitUsage;
         }
-        results.push_back(evaluate_log(*log, *compiled));
-        layers.push_back({aov.name, source, comp::log_image(log->info, results.back().image)});
-        if (args.ambiguous_layers && !results.back().exact()) {
-            layers.push_back({aov.name + "_ambiguous", "ambiguous part of " + source,
-                              comp::log_image(log->info, results.back().ambiguous)});
+        compiled.push_back(std::move(c).value());
+    }
+    std::vector<const CompiledExpression*> pointers;
+    for (const CompiledExpression& c : compiled) {
+        pointers.push_back(&c);
+    }
+    const std::vector<LogValue> beauty = log_beauty(*log);
+    const double beauty_luminance = total_luminance(beauty);
+    const std::vector<LogAov> results = evaluate_log(*log, pointers);
+    std::vector<comp::ExrLayer> layers;
+    for (std::size_t i = 0; i < named.size(); ++i) {
+        const std::string& source = sources[i];
+        layers.push_back({named[i].name, source, comp::log_image(log->info, results[i].image)});
+        if (args.ambiguous_layers && !results[i].exact()) {
+            layers.push_back({named[i].name + "_ambiguous", "ambiguous part of " + source,
+                              comp::log_image(log->info, results[i].ambiguous)});
         }
     }
 
@@ -109,7 +121,7 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
             beauty_luminance > 0 ? r.ambiguous_luminance / beauty_luminance : 0.0;
         if (options.json) {
             std::cout << (i ? ", " : "") << "{\"name\": " << json_string(named[i].name)
-                      << ", \"expression\": " << json_string(layers[i].expression)
+                      << ", \"expression\": " << json_string(sources[i])
                       << ", \"exact\": " << (r.exact() ? "true" : "false")
                       << ", \"ambiguous_keys\": " << r.ambiguous_keys
                       << ", \"ambiguous_fraction_of_aov\": " << of_aov

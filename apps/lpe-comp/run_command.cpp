@@ -50,7 +50,7 @@ struct RunLayer {
     std::string expression;  ///< its source, for headers and the contact sheet
     comp::RgbImage image;    ///< in the working space, ungraded
     comp::RgbImage graded;
-    std::optional<LogAov> certified;  ///< from a log: exactness
+    std::optional<LogAov> certified;  ///< from a log: exactness and totals (image moved to `image`)
 };
 
 // Reads the input into the beauty, alpha and the layers' images, in the input's own space.
@@ -85,16 +85,28 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
         input.image.attributes = {"lpe:scene=" + info.scene};
         input.colour_space =
             spec.input_colour_space.empty() ? kRendererSpace : spec.input_colour_space;
-        for (RunLayer& layer : layers) {
-            Expected<CompiledExpression> compiled = CompiledExpression::compile(
+        // Every layer compiled, then all evaluated in one pass over the log.
+        std::vector<CompiledExpression> compiled;
+        compiled.reserve(layers.size());
+        for (const RunLayer& layer : layers) {
+            Expected<CompiledExpression> c = CompiledExpression::compile(
                 *layer.spec.expression, state_limit(options.max_states));
-            if (!compiled) {
+            if (!c) {
                 print_diagnostics(spec.path + ": layer '" + layer.spec.name + "'", layer.expression,
-                                  compiled.errors());
+                                  c.errors());
                 return std::nullopt;
             }
-            layer.certified = evaluate_log(*input.log, *compiled);
-            layer.image = comp::log_image(info, layer.certified->image);
+            compiled.push_back(std::move(c).value());
+        }
+        std::vector<const CompiledExpression*> pointers;
+        for (const CompiledExpression& c : compiled) {
+            pointers.push_back(&c);
+        }
+        std::vector<LogAov> certified = evaluate_log(*input.log, pointers);
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            layers[i].image = comp::log_image(info, certified[i].image);
+            certified[i].image = {};  // the report needs its totals only
+            layers[i].certified = std::move(certified[i]);
         }
         (void)comp_text;
         return input;

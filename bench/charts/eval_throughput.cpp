@@ -182,14 +182,18 @@ int main(int argc, char** argv) {
         compile_seconds = std::min(compile_seconds, seconds_since(start));
     }
 
-    // Every expression over the whole log, as lpe-comp eval does it (one evaluate_log each).
+    // Every expression over the whole log, as lpe-comp eval does it (one evaluate_log for all).
+    std::vector<const lpe::CompiledExpression*> pointers;
+    for (const lpe::CompiledExpression& c : compiled) {
+        pointers.push_back(&c);
+    }
     double evaluate_seconds = 1e300;
     double checksum = 0;
     for (int r = 0; r < o.repeat; ++r) {
         const Clock::time_point start = Clock::now();
         double sum = 0;
-        for (const lpe::CompiledExpression& c : compiled) {
-            sum += lpe::evaluate_log(log, c).luminance;
+        for (const lpe::LogAov& aov : lpe::evaluate_log(log, pointers)) {
+            sum += aov.luminance;
         }
         evaluate_seconds = std::min(evaluate_seconds, seconds_since(start));
         checksum = sum;

@@ -83,16 +83,24 @@ EnergyReport energy_report(const PathLog& log,
         r.gap += f == Fate::Gap ? l : 0.0;
         r.ambiguous += f == Fate::Ambiguous ? l : 0.0;
     }
-    // Numeric back to beauty: the layers' sum against the universe's own layer, per pixel.
-    std::vector<RgbImage> images;
+    // Numeric back to beauty: the layers' sum against the universe's own layer, per pixel. The
+    // layers and the universe in one pass over the log.
+    std::vector<const CompiledExpression*> expressions;
     for (const CompiledExpression& c : aovs) {
-        images.push_back(log_image(log.info, evaluate_log(log, c).image));
+        expressions.push_back(&c);
     }
+    expressions.push_back(&universe);
+    std::vector<RgbImage> images;
+    for (const LogAov& aov : evaluate_log(log, expressions)) {
+        images.push_back(log_image(log.info, aov.image));
+    }
+    const RgbImage universe_image = std::move(images.back());
+    images.pop_back();
     std::vector<const RgbImage*> parts;
     for (const RgbImage& image : images) {
         parts.push_back(&image);
     }
-    r.sum = check_sum(parts, log_image(log.info, evaluate_log(log, universe).image));
+    r.sum = check_sum(parts, universe_image);
     return r;
 }
 

@@ -134,11 +134,10 @@ bool decode_key(std::string_view bytes, PathKey& key) {
     return consistent;
 }
 
-std::vector<KindDfa::State> KeyEvaluator::reachable(KindDfa::State from,
-                                                    const std::vector<KindId>& kinds,
-                                                    std::uint16_t length) {
-    auto memo_key = std::make_tuple(from, kinds, length);
-    if (auto it = m_middle_memo.find(memo_key); it != m_middle_memo.end()) {
+const std::vector<KindDfa::State>& KeyEvaluator::reachable(KindDfa::State from,
+                                                           const std::vector<KindId>& kinds,
+                                                           std::uint16_t length) {
+    if (auto it = m_middle_memo.find(std::tie(from, kinds, length)); it != m_middle_memo.end()) {
         return it->second;
     }
     std::vector<KindDfa::State> out;
@@ -177,8 +176,8 @@ std::vector<KindDfa::State> KeyEvaluator::reachable(KindDfa::State from,
         }
         out.assign(frontier.begin(), frontier.end());
     }
-    m_middle_memo.emplace(std::move(memo_key), out);
-    return out;
+    return m_middle_memo.emplace(std::make_tuple(from, kinds, length), std::move(out))
+        .first->second;
 }
 
 Verdict KeyEvaluator::verdict(const PathKey& key) {

@@ -1,4 +1,4 @@
-// Building path logs from render tiles, merging logs, and evaluating expressions over them.
+// Building path logs from render tiles, and merging logs (path_log_eval.cpp evaluates them).
 #include "lpe/path_log.h"
 
 #include "path_log_bands.h"
@@ -271,60 +271,6 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
     }
     log.offsets[pixels] = log.entry_keys.size();
     return log;
-}
-
-std::vector<LogValue> log_beauty(const PathLog& log) {
-    std::vector<LogValue> image(log.info.window_pixels());
-    for (std::size_t p = 0; p < image.size(); ++p) {
-        for (std::uint64_t e = log.offsets[p]; e < log.offsets[p + 1]; ++e) {
-            image[p].r += log.entry_values[e].r;
-            image[p].g += log.entry_values[e].g;
-            image[p].b += log.entry_values[e].b;
-        }
-    }
-    return image;
-}
-
-namespace {
-
-double luminance(const LogValue& v) {
-    return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
-}
-
-}  // namespace
-
-LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression) {
-    // One verdict per key, then one pass over the entries.
-    const KindDfa dfa = expression.bind(log.info.kinds);
-    KeyEvaluator evaluator(dfa, log.info.camera);
-    std::vector<Verdict> verdicts;
-    verdicts.reserve(log.keys.size());
-    LogAov aov;
-    for (const PathKey& key : log.keys) {
-        verdicts.push_back(evaluator.verdict(key));
-    }
-    std::vector<bool> counted(log.keys.size(), false);
-    const std::size_t pixels = log.info.window_pixels();
-    aov.image.assign(pixels, LogValue{});
-    aov.ambiguous.assign(pixels, LogValue{});
-    for (std::size_t p = 0; p < pixels; ++p) {
-        for (std::uint64_t e = log.offsets[p]; e < log.offsets[p + 1]; ++e) {
-            const std::uint32_t key = log.entry_keys[e];
-            const LogValue& v = log.entry_values[e];
-            if (verdicts[key] == Verdict::Yes) {
-                aov.image[p].r += v.r, aov.image[p].g += v.g, aov.image[p].b += v.b;
-                aov.luminance += luminance(v);
-            } else if (verdicts[key] == Verdict::Ambiguous) {
-                aov.ambiguous[p].r += v.r, aov.ambiguous[p].g += v.g, aov.ambiguous[p].b += v.b;
-                aov.ambiguous_luminance += luminance(v);
-                if (!counted[key]) {
-                    counted[key] = true;
-                    ++aov.ambiguous_keys;
-                }
-            }
-        }
-    }
-    return aov;
 }
 
 namespace {

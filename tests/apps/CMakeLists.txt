@@ -120,6 +120,13 @@ add_test(NAME cli.log_eval_ambiguous
          COMMAND $<TARGET_FILE:lpe-comp> eval small.lpl "--aov=deep=C.{3}<TS><RD>L" --aov lighting)
 set_tests_properties(cli.log_eval_ambiguous PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics"
     PASS_REGULAR_EXPRESSION "deep +ambiguous: [0-9.e-]+% of the layer, [0-9.e-]+% of the beauty \\([0-9]+ keys\\).*lighting +exact")
+# With --ambiguous-layers, the report still names each AOV's own expression.
+add_test(NAME cli.log_eval_ambiguous_layers_json
+         COMMAND $<TARGET_FILE:lpe-comp> --json eval small.lpl "--aov=deep=C.{3}<TS><RD>L"
+                 "--aov=direct=C<RD>L" --ambiguous-layers)
+set_tests_properties(cli.log_eval_ambiguous_layers_json PROPERTIES FIXTURES_REQUIRED small_log
+    LABELS "diagnostics"
+    PASS_REGULAR_EXPRESSION "\"name\": \"deep\", \"expression\": \"C\\.\\{3\\}<TS><RD>L\", \"exact\": false.*\"name\": \"direct\", \"expression\": \"C<RD>L\"")
 add_test(NAME cli.log_eval_require_exact
          COMMAND bash ${EXPECT} 1 "re:--require-exact: some layers are ambiguous in this log"
                  $<TARGET_FILE:lpe-comp> eval small.lpl "--aov=deep=C.{3}<TS><RD>L" --require-exact)

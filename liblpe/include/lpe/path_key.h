@@ -12,6 +12,7 @@
 #include "lpe/automaton.h"
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -71,12 +72,16 @@ public:
 private:
     const KindDfa& m_dfa;
     KindId m_camera;
+    // The states a middle (start, kinds, length) can end in. Transparent comparison: a lookup
+    // compares against the key's own fields and copies nothing.
     std::map<std::tuple<KindDfa::State, std::vector<KindId>, std::uint16_t>,
-             std::vector<KindDfa::State>>
+             std::vector<KindDfa::State>,
+             std::less<>>
         m_middle_memo;
-    std::vector<KindDfa::State> reachable(KindDfa::State from,
-                                          const std::vector<KindId>& kinds,
-                                          std::uint16_t length);
+    /// A reference into the memo, valid as long as the evaluator.
+    const std::vector<KindDfa::State>& reachable(KindDfa::State from,
+                                                 const std::vector<KindId>& kinds,
+                                                 std::uint16_t length);
 };
 
 }  // namespace lpe

@@ -170,17 +170,27 @@ Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs);
 
 /// One AOV evaluated from a log: the certainly matching energy per pixel, and what is ambiguous.
 struct LogAov {
-    std::vector<LogValue> image;      ///< per window pixel, sums over the samples
-    std::vector<LogValue> ambiguous;  ///< energy of keys the expression is unsure about
-    double luminance = 0;             ///< total luminance of `image`
-    double ambiguous_luminance = 0;   ///< total luminance of `ambiguous`
-    std::size_t ambiguous_keys = 0;
+    std::vector<LogValue> image;  ///< per window pixel, sums over the samples
+    /// Energy of keys the expression is unsure about, per window pixel; empty when exact().
+    std::vector<LogValue> ambiguous;
+    double luminance = 0;            ///< total luminance of the entries summed into `image`
+    double ambiguous_luminance = 0;  ///< total luminance of those summed into `ambiguous`
+    std::size_t ambiguous_keys = 0;  ///< distinct keys of the entries summed into `ambiguous`
     bool exact() const { return ambiguous_keys == 0; }
 };
 
-/// Evaluates a compiled expression over every entry of the log.
-LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression);
-/// The beauty: every entry, per window pixel.
-std::vector<LogValue> log_beauty(const PathLog& log);
+/// Evaluates compiled expressions over every entry of the log; result i is expressions[i]'s.
+/// Each key is certified once per expression, then one pass over the entries serves every
+/// expression, pixel rows on up to `nthreads` threads (0: all cores). A pixel's sums run over
+/// its entries in log order; a luminance total sums each row's entries in order, then the rows
+/// in order. So the results do not depend on the thread count, nor on which expressions are
+/// evaluated together.
+std::vector<LogAov> evaluate_log(const PathLog& log,
+                                 const std::vector<const CompiledExpression*>& expressions,
+                                 int nthreads = 0);
+/// One expression: the same as its entry in a call with several.
+LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression, int nthreads = 0);
+/// The beauty: every entry, per window pixel, pixel rows on up to `nthreads` threads.
+std::vector<LogValue> log_beauty(const PathLog& log, int nthreads = 0);
 
 }  // namespace lpe

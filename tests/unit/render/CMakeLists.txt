@@ -15,6 +15,8 @@ lpe_add_gtest(events_test SOURCES events_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(determinism_test SOURCES determinism_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_test SOURCES path_log_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_file_test SOURCES path_log_file_test.cpp LIBS lpe::render LABELS unit)
+lpe_add_gtest(path_log_eval_test SOURCES path_log_eval_test.cpp LIBS lpe::render TBB::tbb
+    LABELS unit)
 lpe_add_gtest(math_test SOURCES math_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(sampler_test SOURCES sampler_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(bsdf_constants_test SOURCES bsdf_constants_test.cpp LIBS lpe::render LABELS unit)
