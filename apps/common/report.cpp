@@ -240,9 +240,8 @@ std::string json_string(std::string_view text) {
     return out + "\"";
 }
 
-std::optional<std::vector<NamedExpression>> collect_aovs(const std::string& aov_file,
-                                                         const std::vector<std::string>& aovs,
-                                                         const std::vector<std::string>& presets) {
+std::optional<std::vector<NamedExpression>> collect_aovs(
+    const std::string& aov_file, const std::vector<std::string>& arguments) {
     std::vector<NamedExpression> named;
     if (!aov_file.empty()) {
         std::optional<std::vector<NamedExpression>> from_file = read_aov_file(aov_file);
@@ -251,8 +250,6 @@ std::optional<std::vector<NamedExpression>> collect_aovs(const std::string& aov_
         }
         named = std::move(*from_file);
     }
-    std::vector<std::string> arguments = aovs;
-    arguments.insert(arguments.end(), presets.begin(), presets.end());
     for (const std::string& argument : arguments) {
         std::optional<NamedExpression> aov = parse_aov_argument(argument);
         if (!aov) {

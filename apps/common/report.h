@@ -32,10 +32,10 @@ std::optional<NamedExpression> parse_aov_argument(std::string_view argument);
 /// Prints errors as FILE:LINE:COL; nullopt on any error.
 std::optional<std::vector<NamedExpression>> read_aov_file(const std::string& path);
 
-/// The AOVs of --aov-file, then of --aov and --preset arguments, in that order; prints errors.
+/// The AOVs of --aov-file, then of the --aov and --preset arguments (NAME=EXPR or a preset
+/// name) in the order given; prints errors.
 std::optional<std::vector<NamedExpression>> collect_aovs(const std::string& aov_file,
-                                                         const std::vector<std::string>& aovs,
-                                                         const std::vector<std::string>& presets);
+                                                         const std::vector<std::string>& arguments);
 
 /// max_states from the options, or the library default when 0.
 std::size_t state_limit(std::size_t option);

@@ -1,6 +1,7 @@
 // lpe-comp eval LOG --aov NAME=EXPR... -o layers.exr: AOVs from a path log, without a re-render,
 // each certified exact or reported with the share of its energy that is ambiguous.
 #include "commands.h"
+#include "layer_flags.h"
 #include "report.h"
 
 #include "comp/checks.h"
@@ -17,8 +18,7 @@ namespace {
 
 struct EvalArgs {
     std::string log;
-    std::vector<std::string> aovs;
-    std::vector<std::string> presets;
+    std::vector<LayerFlag> layers;  ///< --aov and --preset, in command-line order
     std::string aov_file;
     std::string output;
     bool require_exact = false;
@@ -35,10 +35,10 @@ double total_luminance(const std::vector<LogValue>& image) {
 }
 
 int run_eval(const EvalArgs& args, const GlobalOptions& options) {
-    // The AOVs, from the file, the flags and the presets, in that order.
+    // The AOVs, from the file, then the --aov and --preset flags in the order given.
     std::vector<NamedExpression> named;
     if (std::optional<std::vector<NamedExpression>> collected =
-            collect_aovs(args.aov_file, args.aovs, args.presets)) {
+            collect_aovs(args.aov_file, layer_flag_values(args.layers))) {
         named = std::move(*collected);
     } else {
         return kExitUsage;
@@ -173,8 +173,8 @@ void add_eval_command(CLI::App& app, const GlobalOptions& options, int& exit_cod
     CLI::App* sub =
         app.add_subcommand("eval", "Evaluate AOVs from a path log into a multi-layer EXR");
     sub->add_option("log", args->log, "Path log written by lpe-render --log")->required();
-    sub->add_option("--aov", args->aovs, "A layer: NAME=EXPR, or a preset name (repeatable)");
-    sub->add_option("--preset", args->presets, "A layer from a preset (repeatable)");
+    add_layer_flags(*sub, args->layers, "A layer: NAME=EXPR, or a preset name (repeatable)",
+                    "A layer from a preset (repeatable)");
     sub->add_option("--aov-file", args->aov_file,
                     "Layers from a file: one 'NAME = EXPR' or preset per line");
     sub->add_option("-o,--output", args->output, "The layers EXR to write");

@@ -5,6 +5,7 @@
 // Everything is computed before anything is written, and every file is written to a temporary
 // name and renamed: bad input leaves earlier outputs as they were.
 #include "commands.h"
+#include "layer_flags.h"
 #include "report.h"
 
 #include "comp/checks.h"
@@ -34,7 +35,8 @@ namespace fs = std::filesystem;
 struct RunArgs {
     std::string comp_file;
     // A comp without a file: the same settings as flags.
-    std::vector<std::string> aovs, presets, grades;
+    std::vector<LayerFlag> layers;  ///< --aov and --preset, in command-line order
+    std::vector<std::string> grades;
     std::string aov_file;
     bool remainder = false, require_exact = false, half = false;
     std::string log, exr, output_directory, ocio;
@@ -327,7 +329,7 @@ std::optional<comp::CompFileRead> comp_from_flags(const RunArgs& args) {
          << "\n[output]\nhalf = " << (args.half ? "true" : "false") << "\n";
     std::vector<NamedExpression> named;
     if (std::optional<std::vector<NamedExpression>> collected =
-            collect_aovs(args.aov_file, args.aovs, args.presets)) {
+            collect_aovs(args.aov_file, layer_flag_values(args.layers))) {
         named = std::move(*collected);
     } else {
         return std::nullopt;
@@ -363,14 +365,12 @@ std::optional<comp::CompFileRead> comp_from_flags(const RunArgs& args) {
 
 int run(const RunArgs& args, const GlobalOptions& options) {
     const bool flags = args.comp_file.empty();
-    if (flags && args.aovs.empty() && args.presets.empty() && args.aov_file.empty()) {
+    if (flags && args.layers.empty() && args.aov_file.empty()) {
         std::cerr << program_name()
                   << ": error: run needs a comp file, or layers as --aov, --preset or --aov-file\n";
         return kExitUsage;
     }
-    if (!flags
-        && (!args.aovs.empty() || !args.presets.empty() || !args.aov_file.empty()
-            || !args.grades.empty())) {
+    if (!flags && (!args.layers.empty() || !args.aov_file.empty() || !args.grades.empty())) {
         std::cerr << program_name() << ": error: the layers come from " << args.comp_file
                   << "; --aov, --preset, --aov-file and --grade are for a run without a file\n";
         return kExitUsage;
@@ -763,9 +763,9 @@ void add_run_command(CLI::App& app, const GlobalOptions& options, int& exit_code
     CLI::App* sub = app.add_subcommand(
         "run", "Run a comp file: layers, grades, recombine, previews and the back-to-beauty check");
     sub->add_option("comp", args->comp_file, "The comp file (TOML; see docs/guide/comp_file.md)");
-    sub->add_option("--aov", args->aovs,
-                    "Without a comp file: a layer, NAME=EXPR or a preset name (repeatable)");
-    sub->add_option("--preset", args->presets, "Without a comp file: a preset layer (repeatable)");
+    add_layer_flags(*sub, args->layers,
+                    "Without a comp file: a layer, NAME=EXPR or a preset name (repeatable)",
+                    "Without a comp file: a preset layer (repeatable)");
     sub->add_option("--aov-file", args->aov_file, "Without a comp file: layers from an AOV file");
     sub->add_option("--grade", args->grades,
                     "Without a comp file: NAME={ exposure = 0.5, gain = [1, 0.9, 0.8] } "

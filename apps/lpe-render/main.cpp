@@ -1,4 +1,5 @@
 // lpe-render: path-trace a glTF scene into a multi-layer EXR with render-time AOVs.
+#include "layer_flags.h"
 #include "progress_bar.h"
 #include "render_report.h"
 #include "report.h"
@@ -44,8 +45,7 @@ struct Options {
     std::string integrator = "mis";
     std::string sampler = "sobol";
     int max_depth = 8;
-    std::vector<std::string> aovs;
-    std::vector<std::string> presets;
+    std::vector<LayerFlag> layers;  ///< --aov and --preset, in command-line order
     std::string aov_file;
     int threads = 0;
     std::uint64_t seed = 0;
@@ -129,17 +129,15 @@ bool resolve_aovs(const Options& o, std::vector<render::AovRequest>& out) {
         }
         named = std::move(*from_file);
     }
-    std::vector<std::string> arguments = o.aovs;
-    for (const std::string& p : o.presets) {
-        if (find_preset(p) == nullptr) {
-            std::cerr << "lpe-render: error: --preset: unknown preset '" << p
-                      << "'\n  note: did you mean '" << closest_preset_names(p).front()
+    for (const LayerFlag& flag : o.layers) {
+        if (flag.preset && find_preset(flag.value) == nullptr) {
+            std::cerr << "lpe-render: error: --preset: unknown preset '" << flag.value
+                      << "'\n  note: did you mean '" << closest_preset_names(flag.value).front()
                       << "'? 'lpe-comp presets' lists them all\n";
             return false;
         }
-        arguments.push_back(p);
     }
-    for (const std::string& argument : arguments) {
+    for (const std::string& argument : layer_flag_values(o.layers)) {
         std::optional<NamedExpression> aov = parse_aov_argument(argument);
         if (!aov) {
             return false;
@@ -308,8 +306,8 @@ int main(int argc, char** argv) {
     app.add_option("--max-depth", o.max_depth, "Most scattering vertices on a path")
         ->check(CLI::Range(0, 256))
         ->capture_default_str();
-    app.add_option("--aov", o.aovs, "Render-time AOV NAME=EXPR (repeatable)");
-    app.add_option("--preset", o.presets, "Render-time AOV from a preset name (repeatable)");
+    add_layer_flags(app, o.layers, "Render-time AOV NAME=EXPR (repeatable)",
+                    "Render-time AOV from a preset name (repeatable)");
     app.add_option("--aov-file", o.aov_file,
                    "Render-time AOVs from a file: one 'NAME = EXPR' or preset per line");
     app.add_option("--threads", o.threads, "Threads (0 = all cores)")->check(CLI::Range(0, 4096));
