@@ -38,45 +38,43 @@ void PathLogTile::add_alpha(int x, int y, float coverage) {
 }
 
 std::uint32_t PathKeyCache::IdMap::find(std::uint64_t key) const {
-    if (m_keys.empty()) {
+    if (m_slots.empty()) {
         return kAbsent;
     }
     // Fibonacci hashing into a power-of-two table, linear probing; at most half full.
-    const std::size_t mask = m_keys.size() - 1;
+    const std::size_t mask = m_slots.size() - 1;
     for (std::size_t i = std::size_t((key * 0x9e3779b97f4a7c15ull) >> 32) & mask;;
          i = (i + 1) & mask) {
-        if (m_keys[i] == key) {
-            return m_ids[i];
+        const Slot& slot = m_slots[i];
+        if (slot.key == key) {
+            return slot.id;
         }
-        if (m_keys[i] == kEmpty) {
+        if (slot.key == kEmpty) {
             return kAbsent;
         }
     }
 }
 
 void PathKeyCache::IdMap::insert(std::uint64_t key, std::uint32_t id) {
-    if (2 * (m_size + 1) > m_keys.size()) {
+    if (2 * (m_size + 1) > m_slots.size()) {
         grow();
     }
-    const std::size_t mask = m_keys.size() - 1;
+    const std::size_t mask = m_slots.size() - 1;
     std::size_t i = std::size_t((key * 0x9e3779b97f4a7c15ull) >> 32) & mask;
-    while (m_keys[i] != kEmpty) {
+    while (m_slots[i].key != kEmpty) {
         i = (i + 1) & mask;
     }
-    m_keys[i] = key;
-    m_ids[i] = id;
+    m_slots[i] = {key, id};
     ++m_size;
 }
 
 void PathKeyCache::IdMap::grow() {
-    std::vector<std::uint64_t> keys(std::max<std::size_t>(256, 2 * m_keys.size()), kEmpty);
-    std::vector<std::uint32_t> ids(keys.size(), 0);
-    std::swap(keys, m_keys);
-    std::swap(ids, m_ids);
+    std::vector<Slot> slots(std::max<std::size_t>(256, 2 * m_slots.size()), Slot{kEmpty, 0});
+    std::swap(slots, m_slots);
     m_size = 0;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-        if (keys[i] != kEmpty) {
-            insert(keys[i], ids[i]);
+    for (const Slot& slot : slots) {
+        if (slot.key != kEmpty) {
+            insert(slot.key, slot.id);
         }
     }
 }
@@ -210,11 +208,13 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
     log.info = std::move(info);
     const std::size_t width = std::size_t(log.info.window_width());
     const std::size_t pixels = log.info.window_pixels();
-    std::unordered_map<std::string, std::uint32_t> ids;
-    std::vector<std::string> encoded;
-    // Map each tile's local ids to global ids, in tile order.
+    // Map each tile's local ids to global ids, in tile order. The map's keys are views of the
+    // tiles' strings (which outlive it), so that no key is copied.
+    std::unordered_map<std::string_view, std::uint32_t> ids;
+    std::vector<std::string_view> encoded;
     std::vector<std::vector<std::uint32_t>> global(tiles.size());
     for (std::size_t t = 0; t < tiles.size(); ++t) {
+        global[t].reserve(tiles[t].keys.size());
         for (const std::string& key : tiles[t].keys) {
             auto [it, inserted] = ids.try_emplace(key, std::uint32_t(encoded.size()));
             if (inserted) {
@@ -223,7 +223,8 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
             global[t].push_back(it->second);
         }
     }
-    for (const std::string& key : encoded) {
+    log.keys.reserve(encoded.size());
+    for (std::string_view key : encoded) {
         PathKey decoded;
         decode_key(key, decoded);
         log.keys.push_back(std::move(decoded));

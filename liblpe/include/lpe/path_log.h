@@ -111,9 +111,14 @@ private:
         void insert(std::uint64_t key, std::uint32_t id);  ///< key must be absent
 
     private:
+        // A key and its id side by side: a probe touches one cache line, not two (the maps
+        // outgrow the L2 cache, and a lookup per contribution made them a visible cost).
+        struct Slot {
+            std::uint64_t key;  ///< kEmpty where the slot is free
+            std::uint32_t id;
+        };
         void grow();
-        std::vector<std::uint64_t> m_keys;  ///< kEmpty where a slot is free
-        std::vector<std::uint32_t> m_ids;
+        std::vector<Slot> m_slots;
         std::size_t m_size = 0;
     };
 
