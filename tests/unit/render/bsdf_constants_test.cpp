@@ -2,6 +2,8 @@
 // lobe_can_scatter() rules out, against the reference constructor that computes every lobe:
 // the same bits for every probability, value, density and sample, over materials at the edges
 // of every factor (NaN included) and many angles.
+#include "test_scenes.h"
+
 #include "render/bsdf.h"
 #include "render/rng.h"
 
@@ -36,21 +38,7 @@ TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
         auto pick = [&] {
             return levels[std::min(rng.next() < 0.03f ? 4 : 3, int(rng.next() * 4))];
         };
-        Material m;
-        m.base_color = Rgb(pick(), pick(), pick());
-        m.metallic = pick();
-        m.roughness = pick();
-        m.specular = pick();
-        m.specular_color = Rgb(pick());
-        m.ior = rng.next() < 0.5f ? 1.5f : 1.33f;
-        m.transmission = pick();
-        m.thin_walled = rng.next() < 0.5f;
-        m.diffuse_transmission = pick();
-        m.diffuse_transmission_color = Rgb(pick(), pick(), 0);
-        m.clearcoat = pick();
-        m.clearcoat_roughness = pick();
-        m.sheen_color = Rgb(pick(), 0, 0);
-        m.sheen_roughness = pick();
+        const Material m = testing::random_material(rng, pick);
         const AlbedoTables tables = AlbedoTables::compute(m);
         const BsdfConstants constants = BsdfConstants::compute(m);
         for (int k = 0; k < kLobeCount; ++k) {

@@ -130,20 +130,7 @@ TEST(MethodLimitsRenderTest, TableHoldsEveryLobeSurfaceBsdfChooses) {
     int chosen = 0, skipped = 0;
     for (int i = 0; i < 500; ++i) {
         auto pick = [&] { return levels[std::min(3, int(rng.next() * 4))]; };
-        Material m;
-        m.base_color = Rgb(pick(), pick(), pick());
-        m.metallic = pick();
-        m.roughness = pick();
-        m.specular = pick();
-        m.specular_color = Rgb(pick());
-        m.transmission = pick();
-        m.thin_walled = rng.next() < 0.5f;
-        m.diffuse_transmission = pick();
-        m.diffuse_transmission_color = Rgb(pick(), pick(), 0);
-        m.clearcoat = pick();
-        m.clearcoat_roughness = pick();
-        m.sheen_color = Rgb(pick(), 0, 0);
-        m.sheen_roughness = pick();
+        const Material m = testing::random_material(rng, pick);
         const AlbedoTables tables = AlbedoTables::compute(m);
         for (int j = 0; j < 16; ++j) {
             const float cos_o = std::max(1e-3f, rng.next());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "render/renderer.h"
+#include "render/rng.h"
 #include "render/scene.h"
 
 #include <gtest/gtest.h>
@@ -73,6 +74,28 @@ inline Camera look_at(Vec3 eye, Vec3 target, float yfov) {
         c.world_from_camera.m[i][3] = eye[i];
     }
     return c;
+}
+
+/// A material with every factor drawn by `pick()` (the sweeps pick the edges of each range) and
+/// the IOR and thin-walled flag from `rng`: for tests that must hold for any material.
+template <class Pick>
+Material random_material(Rng& rng, Pick pick) {
+    Material m;
+    m.base_color = Rgb(pick(), pick(), pick());
+    m.metallic = pick();
+    m.roughness = pick();
+    m.specular = pick();
+    m.specular_color = Rgb(pick());
+    m.ior = rng.next() < 0.5f ? 1.5f : 1.33f;
+    m.transmission = pick();
+    m.thin_walled = rng.next() < 0.5f;
+    m.diffuse_transmission = pick();
+    m.diffuse_transmission_color = Rgb(pick(), pick(), 0);
+    m.clearcoat = pick();
+    m.clearcoat_roughness = pick();
+    m.sheen_color = Rgb(pick(), 0, 0);
+    m.sheen_roughness = pick();
+    return m;
 }
 
 inline Material diffuse(float albedo) {
