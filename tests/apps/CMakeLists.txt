@@ -63,6 +63,7 @@ lpe_render_cli_test(bad_resolution 2 ${FURNACE} -o ${SCRATCH} --res 64by64)
 lpe_render_cli_test(bad_samples 2 ${FURNACE} -o ${SCRATCH} --samples 8:4)
 lpe_render_cli_test(bad_crop 2 ${FURNACE} -o ${SCRATCH} --res 64x64 --crop 0,0,65,10)
 lpe_render_cli_test(bad_integrator 2 ${FURNACE} -o ${SCRATCH} --integrator path)
+lpe_render_cli_test(bad_sampler 2 ${FURNACE} -o ${SCRATCH} --sampler halton)
 lpe_render_cli_test(bad_aov 2 ${FURNACE} -o ${SCRATCH} --aov "diffuse=C<RD L")
 lpe_render_cli_test(unknown_preset 2 ${FURNACE} -o ${SCRATCH} --preset lightning)
 lpe_render_cli_test(aov_matching_nothing 0 ${FURNACE} -o ${SCRATCH} --res 8x8 --spp 1 -q
