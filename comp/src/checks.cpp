@@ -45,26 +45,24 @@ SumCheck check_sum(const std::vector<const RgbImage*>& parts,
 EnergyReport energy_report(const PathLog& log,
                            const std::vector<CompiledExpression>& aovs,
                            const CompiledExpression& universe) {
-    // Verdicts per key: how many AOVs take it, and whether any is unsure.
-    std::vector<KindDfa> dfas;
+    // Every key certified once, in parallel, for the AOVs and the universe (the last); the same
+    // table gives each key's fate and the images.
+    std::vector<const CompiledExpression*> expressions;
     for (const CompiledExpression& c : aovs) {
-        dfas.push_back(c.bind(log.info.kinds));
+        expressions.push_back(&c);
     }
-    const KindDfa universe_dfa = universe.bind(log.info.kinds);
-    std::vector<KeyEvaluator> evaluators;
-    for (const KindDfa& d : dfas) {
-        evaluators.emplace_back(d, log.info.camera);
-    }
-    KeyEvaluator universe_evaluator(universe_dfa, log.info.camera);
+    expressions.push_back(&universe);
+    const KeyVerdicts verdicts(log, expressions);
+    const std::size_t n = aovs.size();
     enum class Fate { Outside, Once, Overlap, Gap, Ambiguous };
     std::vector<Fate> fate;
     fate.reserve(log.keys.size());
-    for (const PathKey& key : log.keys) {
-        const Verdict in_universe = universe_evaluator.verdict(key);
+    for (std::size_t k = 0; k < log.keys.size(); ++k) {
+        const Verdict in_universe = verdicts.verdict(k, n);
         int yes = 0;
         bool unsure = in_universe == Verdict::Ambiguous;
-        for (KeyEvaluator& e : evaluators) {
-            const Verdict v = e.verdict(key);
+        for (std::size_t j = 0; j < n; ++j) {
+            const Verdict v = verdicts.verdict(k, j);
             yes += v == Verdict::Yes ? 1 : 0;
             unsure = unsure || v == Verdict::Ambiguous;
         }
@@ -85,13 +83,8 @@ EnergyReport energy_report(const PathLog& log,
     }
     // Numeric back to beauty: the layers' sum against the universe's own layer, per pixel. The
     // layers and the universe in one pass over the log.
-    std::vector<const CompiledExpression*> expressions;
-    for (const CompiledExpression& c : aovs) {
-        expressions.push_back(&c);
-    }
-    expressions.push_back(&universe);
     std::vector<RgbImage> images;
-    for (const LogAov& aov : evaluate_log(log, expressions)) {
+    for (const LogAov& aov : evaluate_log(log, verdicts)) {
         images.push_back(log_image(log.info, aov.image));
     }
     const RgbImage universe_image = std::move(images.back());

@@ -52,89 +52,60 @@ void parallel_ranges(std::size_t count, std::size_t grain, int nthreads, const B
     }
 }
 
-// What each key's entries add to. With n expressions there are 2n targets: target j < n is
-// expression j's image, target n + j its ambiguous part. Per key, one bit set over the targets
-// (target t is bit t % 64 of word t / 64), so that the entry pass visits only the targets an
-// entry adds to.
-class KeyTargets {
-public:
-    KeyTargets(const PathLog& log,
-               const std::vector<const CompiledExpression*>& expressions,
-               int nthreads)
-        : m_n(expressions.size()),
-          m_words((2 * m_n + 63) / 64),
-          m_bits(log.keys.size() * m_words, 0),
-          m_unsure_mask(m_words, 0),
-          m_ever_unsure(m_n, 0) {
-        std::vector<KindDfa> dfas;
-        dfas.reserve(m_n);
-        for (const CompiledExpression* e : expressions) {
-            dfas.push_back(e->bind(log.info.kinds));
+}  // namespace
+
+KeyVerdicts::KeyVerdicts(const PathLog& log,
+                         const std::vector<const CompiledExpression*>& expressions,
+                         int nthreads)
+    : m_n(expressions.size()),
+      m_words((2 * m_n + 63) / 64),
+      m_bits(log.keys.size() * m_words, 0),
+      m_unsure_mask(m_words, 0),
+      m_ever_unsure(m_n, 0) {
+    std::vector<KindDfa> dfas;
+    dfas.reserve(m_n);
+    for (const CompiledExpression* e : expressions) {
+        dfas.push_back(e->bind(log.info.kinds));
+    }
+    // Evaluators per thread: their memo of middles is not thread-safe, and a verdict does not
+    // depend on what the memo already holds.
+    tbb::enumerable_thread_specific<std::vector<KeyEvaluator>> evaluators([&] {
+        std::vector<KeyEvaluator> v;
+        v.reserve(dfas.size());
+        for (const KindDfa& dfa : dfas) {
+            v.emplace_back(dfa, log.info.camera);
         }
-        // Evaluators per thread: their memo of middles is not thread-safe, and a verdict does not
-        // depend on what the memo already holds.
-        tbb::enumerable_thread_specific<std::vector<KeyEvaluator>> evaluators([&] {
-            std::vector<KeyEvaluator> v;
-            v.reserve(dfas.size());
-            for (const KindDfa& dfa : dfas) {
-                v.emplace_back(dfa, log.info.camera);
-            }
-            return v;
-        });
-        parallel_ranges(log.keys.size(), 64, nthreads, [&](std::size_t begin, std::size_t end) {
-            std::vector<KeyEvaluator>& evaluator = evaluators.local();
-            for (std::size_t k = begin; k < end; ++k) {
-                std::uint64_t* bits = m_bits.data() + k * m_words;
-                for (std::size_t j = 0; j < m_n; ++j) {
-                    const Verdict v = evaluator[j].verdict(log.keys[k]);
-                    if (v != Verdict::No) {
-                        const std::size_t t = v == Verdict::Yes ? j : m_n + j;
-                        bits[t / 64] |= std::uint64_t(1) << (t % 64);
-                    }
+        return v;
+    });
+    parallel_ranges(log.keys.size(), 64, nthreads, [&](std::size_t begin, std::size_t end) {
+        std::vector<KeyEvaluator>& evaluator = evaluators.local();
+        for (std::size_t k = begin; k < end; ++k) {
+            std::uint64_t* bits = m_bits.data() + k * m_words;
+            for (std::size_t j = 0; j < m_n; ++j) {
+                const Verdict v = evaluator[j].verdict(log.keys[k]);
+                if (v != Verdict::No) {
+                    const std::size_t t = v == Verdict::Yes ? j : m_n + j;
+                    bits[t / 64] |= std::uint64_t(1) << (t % 64);
                 }
             }
-        });
-        for (std::size_t t = m_n; t < 2 * m_n; ++t) {
-            m_unsure_mask[t / 64] |= std::uint64_t(1) << (t % 64);
         }
-        for (std::size_t k = 0; k < log.keys.size(); ++k) {
-            for_each_unsure(k, [&](std::size_t j) { m_ever_unsure[j] = 1; });
-        }
+    });
+    for (std::size_t t = m_n; t < 2 * m_n; ++t) {
+        m_unsure_mask[t / 64] |= std::uint64_t(1) << (t % 64);
     }
-
-    std::size_t words() const { return m_words; }
-    /// Key k's bit set is words() words from table() + k * words().
-    const std::uint64_t* table() const { return m_bits.data(); }
-    /// The bits of the ambiguous targets.
-    const std::uint64_t* unsure_mask() const { return m_unsure_mask.data(); }
-    /// Whether expression j is unsure about any key of the log.
-    bool ever_unsure(std::size_t j) const { return m_ever_unsure[j] != 0; }
-
-    /// Calls f(j) for each expression j unsure about key k.
-    template <typename F>
-    void for_each_unsure(std::size_t k, const F& f) const {
-        const std::uint64_t* bits = m_bits.data() + k * m_words;
-        for (std::size_t w = 0; w < m_words; ++w) {
-            for (std::uint64_t m = bits[w] & m_unsure_mask[w]; m != 0; m &= m - 1) {
-                f(w * 64 + std::size_t(__builtin_ctzll(m)) - m_n);
-            }
-        }
+    for (std::size_t k = 0; k < log.keys.size(); ++k) {
+        for_each_unsure(k, [&](std::size_t j) { m_ever_unsure[j] = 1; });
     }
+}
 
-private:
-    std::size_t m_n;
-    std::size_t m_words;
-    std::vector<std::uint64_t> m_bits;
-    std::vector<std::uint64_t> m_unsure_mask;
-    std::vector<std::uint8_t> m_ever_unsure;
-};
+namespace {
 
 // The pass over the entries. A pixel's sums for all the targets are kept together and stored
 // when the pixel is done; luminance is summed per row, so that the totals add the same numbers in
 // the same order whatever the threads.
 struct RowPass {
     const PathLog& log;
-    const KeyTargets& targets;
+    const KeyVerdicts& targets;
     std::vector<LogValue*> images;      ///< per target; null for an ambiguous part not kept
     std::vector<double> row_luminance;  ///< per row, per target
     std::vector<std::atomic<std::uint8_t>> ambiguous_seen;  ///< per key, zeroed
@@ -204,8 +175,11 @@ std::vector<LogValue> log_beauty(const PathLog& log, int nthreads) {
 std::vector<LogAov> evaluate_log(const PathLog& log,
                                  const std::vector<const CompiledExpression*>& expressions,
                                  int nthreads) {
-    const std::size_t n = expressions.size();
-    const KeyTargets targets(log, expressions, nthreads);
+    return evaluate_log(log, KeyVerdicts(log, expressions, nthreads), nthreads);
+}
+
+std::vector<LogAov> evaluate_log(const PathLog& log, const KeyVerdicts& targets, int nthreads) {
+    const std::size_t n = targets.expressions();
 
     // The images, zeroed (and so first touched) on several threads; an ambiguous part only for
     // an expression unsure about some key.

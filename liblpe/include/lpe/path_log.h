@@ -184,6 +184,56 @@ struct LogAov {
     bool exact() const { return ambiguous_keys == 0; }
 };
 
+/// Every key of a log certified against each of n expressions, once: whether the expression
+/// takes the key (Yes), leaves it (No) or cannot tell from the key alone (Ambiguous). Keys are
+/// certified in parallel on up to `nthreads` threads (0: all cores); the table does not depend
+/// on the thread count. Evaluation and the energy report share one table, so no key is
+/// certified twice.
+class KeyVerdicts {
+public:
+    KeyVerdicts(const PathLog& log,
+                const std::vector<const CompiledExpression*>& expressions,
+                int nthreads = 0);
+
+    std::size_t expressions() const { return m_n; }
+    Verdict verdict(std::size_t key, std::size_t expression) const {
+        const std::uint64_t* bits = m_bits.data() + key * m_words;
+        const std::size_t unsure = m_n + expression;
+        return (bits[expression / 64] >> (expression % 64)) & 1 ? Verdict::Yes
+               : (bits[unsure / 64] >> (unsure % 64)) & 1       ? Verdict::Ambiguous
+                                                                : Verdict::No;
+    }
+    /// Whether expression j is unsure about any key of the log.
+    bool ever_unsure(std::size_t j) const { return m_ever_unsure[j] != 0; }
+
+    /// The table as the entry pass reads it: with n expressions there are 2n targets, target
+    /// j < n expression j's image, target n + j its ambiguous part; key k's bit set over the
+    /// targets is words() words from table() + k * words() (target t is bit t % 64 of word
+    /// t / 64), so that an entry visits only the targets it adds to.
+    std::size_t words() const { return m_words; }
+    const std::uint64_t* table() const { return m_bits.data(); }
+    /// The bits of the ambiguous targets.
+    const std::uint64_t* unsure_mask() const { return m_unsure_mask.data(); }
+
+    /// Calls f(j) for each expression j unsure about key k.
+    template <typename F>
+    void for_each_unsure(std::size_t k, const F& f) const {
+        const std::uint64_t* bits = m_bits.data() + k * m_words;
+        for (std::size_t w = 0; w < m_words; ++w) {
+            for (std::uint64_t m = bits[w] & m_unsure_mask[w]; m != 0; m &= m - 1) {
+                f(w * 64 + std::size_t(__builtin_ctzll(m)) - m_n);
+            }
+        }
+    }
+
+private:
+    std::size_t m_n;
+    std::size_t m_words;
+    std::vector<std::uint64_t> m_bits;
+    std::vector<std::uint64_t> m_unsure_mask;
+    std::vector<std::uint8_t> m_ever_unsure;
+};
+
 /// Evaluates compiled expressions over every entry of the log; result i is expressions[i]'s.
 /// Each key is certified once per expression, then one pass over the entries serves every
 /// expression, pixel rows on up to `nthreads` threads (0: all cores). A pixel's sums run over
@@ -193,6 +243,9 @@ struct LogAov {
 std::vector<LogAov> evaluate_log(const PathLog& log,
                                  const std::vector<const CompiledExpression*>& expressions,
                                  int nthreads = 0);
+/// The same, with the keys already certified: result i is expression i of `verdicts`, which
+/// must have been built from this log.
+std::vector<LogAov> evaluate_log(const PathLog& log, const KeyVerdicts& verdicts, int nthreads = 0);
 /// One expression: the same as its entry in a call with several.
 LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression, int nthreads = 0);
 /// The beauty: every entry, per window pixel, pixel rows on up to `nthreads` threads.
