@@ -181,10 +181,19 @@ void estimate_direct(const RenderContext& c,
         return;
     }
     const Vec3 wi = frame.to_local(ls.wi);
+    // Which side of the surface the light is on, by the geometry the shadow ray sees.
+    const float light_side = dot(ls.wi, ng);
     bool visible_known = false, visible = false;
     for (int k = 0; k < kLobeCount; ++k) {
         const auto lobe = LobeKind(k);
         if (bsdf.lobe_probability(lobe) <= 0 || bsdf.is_delta(lobe)) {
+            continue;
+        }
+        if (light_side == 0 || lobe_transmits(lobe) != (light_side < 0)) {
+            // The shading normal puts the light on the other side than the geometry does: a
+            // reflection lobe would light the surface from behind, a transmission lobe from in
+            // front, and the contribution would carry the wrong event (C<TD>L at a smooth
+            // sphere's silhouette). No contribution, as in PBRT-v3.
             continue;
         }
         const Rgb f = bsdf.eval(lobe, wi);
@@ -360,6 +369,14 @@ void trace_sample(const RenderContext& c,
         if (s.pdf <= 0 || s.weight.is_black()) {
             break;
         }
+        direction = normalize(frame.to_world(s.wi));
+        const float side = dot(direction, ng_view);
+        if (side == 0 || lobe_transmits(lobe) != (side < 0)) {
+            // A direction the shading normal calls reflected but the geometry calls
+            // transmitted, or the other way round: the path would go on with the wrong event.
+            // Ended, as next-event estimation skips such lights.
+            break;
+        }
         const float p_lobe = bsdf.lobe_probability(lobe);
         path.throughput *= s.weight / p_lobe;
         recorder.scatter(path, c.events->scatter(hit.mesh, lobe));
@@ -367,7 +384,6 @@ void trace_sample(const RenderContext& c,
         path.previous_delta = bsdf.is_delta(lobe);
         path.previous_pdf = p_lobe * s.pdf;
         path.previous_point = sp.p;
-        direction = normalize(frame.to_world(s.wi));
         origin = offset_origin(sp.p, sp.ng, direction);
 
         // Entering or leaving a solid refracting volume.

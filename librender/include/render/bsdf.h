@@ -29,6 +29,11 @@ enum class LobeKind : std::uint8_t {
 };
 constexpr int kLobeCount = 6;
 
+/// Whether the lobe sends light through the surface (a T event) rather than back (an R event).
+constexpr bool lobe_transmits(LobeKind lobe) {
+    return lobe == LobeKind::Transmission || lobe == LobeKind::DiffuseTransmission;
+}
+
 /// The event, scattering type and lobe label a lobe of `material` records.
 Vertex lobe_vertex(LobeKind lobe, const Material& material);
 /// Whether the lobe of `material` is a delta distribution (roughness exactly 0).

@@ -177,6 +177,38 @@ TEST(EventsTest, DiffuseTransmissionIsTD) {
                  "translucent leaf");
 }
 
+// A translucent leaf at z = -1 facing the camera, its vertex normals all `shading_normal`, and a
+// light quad below it facing up, spanning z in [z0, z1]: in front of the leaf for z0 > -1, behind
+// it for z1 < -1. The camera does not see the light.
+Scene leaf_lit_from_below(Vec3 shading_normal, float z0, float z1) {
+    Scene scene;
+    scene.materials.push_back(testing::emitter(Rgb(5.0f), true));
+    Material leaf = testing::diffuse(0.5f);
+    leaf.diffuse_transmission = 0.5f;
+    scene.materials.push_back(leaf);
+    scene.meshes.push_back(testing::make_quad({-2, -3, z0}, {0, 0, z1 - z0}, {4, 0, 0}, 0, "key"));
+    Mesh quad = testing::make_quad({-1, -1, -1}, {2, 0, 0}, {0, 2, 0}, 1, "leaf");
+    quad.normals.assign(quad.positions.size(), normalize(shading_normal));
+    scene.meshes.push_back(quad);
+    scene.camera = testing::look_at({0, 0, 0}, {0, 0, -1}, 0.5f);
+    return scene;
+}
+
+TEST(EventsTest, ShadingNormalsDoNotMoveALightToTheOtherSide) {
+    // Flat normals: a light in front reflects (RD), a light behind transmits (TD).
+    check_events(leaf_lit_from_below({0, 0, 1}, -0.9f, 0), {{"C<RD>L", true}, {"C<TD>L", false}},
+                 "light in front, flat normals");
+    check_events(leaf_lit_from_below({0, 0, 1}, -2, -1.1f), {{"C<TD>L", true}, {"C<RD>L", false}},
+                 "light behind, flat normals");
+    // Normals leaning so far that the shading hemisphere puts each light on the other side. The
+    // shadow ray still reaches the light, on the side the geometry says: without the geometric
+    // side test the light in front came out as C<TD>L and the light behind as C<RD>L.
+    check_events(leaf_lit_from_below({0, 0.95f, 0.31f}, -0.9f, 0),
+                 {{"C<TD>L", false}, {"C<RD>L", false}}, "light in front, normals leaning up");
+    check_events(leaf_lit_from_below({0, -0.95f, 0.31f}, -2, -1.1f),
+                 {{"C<RD>L", false}, {"C<TD>L", false}}, "light behind, normals leaning down");
+}
+
 TEST(EventsTest, DataLayersDescribeTheFirstHit) {
     Scene scene = light_ahead();
     scene.materials[0].base_color = Rgb(0.25f, 0.5f, 0.75f);
