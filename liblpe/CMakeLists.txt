@@ -10,6 +10,7 @@ add_library(lpe
     src/expression.cpp
     src/letter_classes.cpp
     src/lexer.cpp
+    src/log_precision.cpp
     src/method_limits.cpp
     src/output_file.cpp
     src/nfa.cpp

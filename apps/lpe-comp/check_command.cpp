@@ -6,6 +6,7 @@
 #include "comp/checks.h"
 #include "comp/layers_exr.h"
 #include "lpe/analysis.h"
+#include "lpe/log_precision.h"
 #include "lpe/method_limits.h"
 #include "lpe/parser.h"
 #include "lpe/path_log.h"
@@ -345,6 +346,15 @@ int run_check(CheckArgs args, const GlobalOptions& options) {
             << "back to beauty: max absolute error " << energy->sum.max_absolute_error
             << ", max relative error " << energy->sum.max_relative_error
             << (numeric_ok ? " (within float summation)\n" : " (FAILED)\n");
+        if (const int bits = log->info.mantissa_bits; bits < kFullMantissaBits) {
+            // The layers and the universe sum the same rounded entries: the check above does not
+            // see the rounding, a comparison with the renderer's own beauty would.
+            out << "values: " << describe_log_precision(bits)
+                << "; the layers and the beauty are sums of the same rounded entries, so a pixel "
+                   "is within "
+                << mantissa_rounding_bound(bits)
+                << " of the renderer's own (relative, plus float summation)\n";
+        }
         print_method_limits(out, *log, aovs, state_limit(options.max_states));
     }
     return report->partitions() && numeric_ok ? kExitSuccess : kExitFailure;

@@ -7,6 +7,7 @@
 #include "comp/checks.h"
 #include "comp/layers_exr.h"
 #include "lpe/automaton.h"
+#include "lpe/log_precision.h"
 #include "lpe/path_log.h"
 
 #include <iomanip>
@@ -135,8 +136,15 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
                       << r.ambiguous_keys << " keys)\n";
         }
     }
+    const int bits = log->info.mantissa_bits;
     if (options.json) {
-        std::cout << "]}\n";
+        std::cout << "], \"mantissa_bits\": " << bits
+                  << ", \"value_rounding_bound\": " << mantissa_rounding_bound(bits) << "}\n";
+    } else if (bits < kFullMantissaBits) {
+        // Certification is about which keys a layer takes; the values carry the log's rounding.
+        std::cout << "values: " << describe_log_precision(bits)
+                  << "; 'exact' is about which paths a layer takes, its pixels carry this "
+                     "rounding\n";
     }
     if (args.require_exact && !all_exact) {
         std::cerr << "lpe-comp: error: --require-exact: some layers are ambiguous in this log; "

@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "report.h"
 
+#include "lpe/log_precision.h"
 #include "lpe/path_log.h"
 #include "lpe/path_notation.h"
 
@@ -44,8 +45,10 @@ int run_info(const std::string& path, const GlobalOptions& options) {
                   << ", \"max_depth\": " << i.max_depth
                   << ", \"integrator\": " << json_string(i.integrator)
                   << ", \"sampler\": " << json_string(i.sampler)
-                  << ", \"scene\": " << json_string(i.scene) << ", \"keys\": " << log->keys.size()
-                  << ", \"exact_keys\": " << exact_keys
+                  << ", \"scene\": " << json_string(i.scene)
+                  << ", \"mantissa_bits\": " << i.mantissa_bits
+                  << ", \"value_rounding_bound\": " << mantissa_rounding_bound(i.mantissa_bits)
+                  << ", \"keys\": " << log->keys.size() << ", \"exact_keys\": " << exact_keys
                   << ", \"entries\": " << log->entry_keys.size()
                   << ", \"entries_per_pixel\": {\"mean\": " << mean << ", \"p95\": " << p95
                   << ", \"max\": " << max << "}, \"bytes\": " << bytes
@@ -65,6 +68,7 @@ int run_info(const std::string& path, const GlobalOptions& options) {
               << "settings:     " << i.integrator << ", " << i.sampler << " sampler, max depth "
               << i.max_depth << ", seed " << i.seed << "\n"
               << "key prefix:   K = " << i.prefix_length << "\n"
+              << "values:       " << describe_log_precision(i.mantissa_bits) << "\n"
               << "keys:         " << log->keys.size() << " (" << exact_keys
               << " exact full signatures)\n"
               << "entries:      " << log->entry_keys.size() << "; per pixel mean " << mean

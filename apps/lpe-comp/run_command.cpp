@@ -14,6 +14,7 @@
 #include "comp/layers_exr.h"
 #include "comp/pictures.h"
 #include "comp/recombine.h"
+#include "lpe/log_precision.h"
 #include "lpe/output_file.h"
 #include "lpe/path_log.h"
 #include "lpe/path_notation.h"
@@ -85,6 +86,12 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
         }
         input.image.samples = info.samples();
         input.image.attributes = {"lpe:scene=" + info.scene};
+        if (info.mantissa_bits < kFullMantissaBits) {
+            input.notes.push_back(
+                "the log's values are " + describe_log_precision(info.mantissa_bits)
+                + "; certification is about which paths a layer takes, and the check sums the "
+                  "same rounded entries, so only the pixels carry the rounding");
+        }
         input.colour_space =
             spec.input_colour_space.empty() ? kRendererSpace : spec.input_colour_space;
         // Every layer compiled, then all evaluated in one pass over the log.

@@ -4,6 +4,7 @@
 #include "render_report.h"
 #include "report.h"
 
+#include "lpe/log_precision.h"
 #include "lpe/output_file.h"
 #include "lpe/presets.h"
 #include "render/exr_output.h"
@@ -58,6 +59,7 @@ struct Options {
     bool quiet = false;
     std::string log;
     int log_prefix = 6;  // docs/pathlog.md 4.4: certifies every V-Ray page expression at depth 8
+    int log_mantissa_bits = kFullMantissaBits;
 };
 
 bool parse_pair(const std::string& text, char separator, int& a, int& b) {
@@ -113,6 +115,11 @@ bool resolve_settings(const Options& o, render::RenderSettings& s) {
     }
     s.max_depth = o.max_depth;
     s.seed = o.seed;
+    if (o.log_mantissa_bits < kMinMantissaBits || o.log_mantissa_bits > kFullMantissaBits) {
+        return fail("--log-mantissa-bits: expected " + std::to_string(kMinMantissaBits) + " to "
+                    + std::to_string(kFullMantissaBits) + " (23 is float32's full precision), got "
+                    + std::to_string(o.log_mantissa_bits));
+    }
     s.log_prefix_length = o.log.empty() ? -1 : o.log_prefix;
     s.scene_name = std::filesystem::path(o.scene).filename().string();
     s.threads = o.threads;
@@ -260,6 +267,7 @@ int run(const Options& o) {
         return kExitFailure;
     }
     if (frame->has_log) {
+        frame.value().log.info.mantissa_bits = o.log_mantissa_bits;  // the writer rounds to it
         const std::vector<Diagnostic> log_errors = write_path_log(frame->log, o.log, o.threads);
         if (!log_errors.empty()) {
             for (const Diagnostic& d : log_errors) {
@@ -319,11 +327,16 @@ int main(int argc, char** argv) {
     app.add_flag("--variance", o.variance, "Add variance.R/G/B: the variance of each pixel's mean");
     app.add_flag("--data", o.data, "Add the data layers depth.Z, N.X/Y/Z and albedo.R/G/B");
     app.add_flag("-q,--quiet", o.quiet, "No progress output");
-    app.add_option("--log", o.log,
-                   "Also write the path log (.lpl) that lpe-comp evaluates AOVs from");
+    CLI::Option* log_option = app.add_option(
+        "--log", o.log, "Also write the path log (.lpl) that lpe-comp evaluates AOVs from");
     app.add_option("--log-prefix", o.log_prefix,
                    "K: scattering vertices each log key keeps exactly")
         ->check(CLI::Range(0, 64))
+        ->capture_default_str();
+    app.add_option("--log-mantissa-bits", o.log_mantissa_bits,
+                   "Round the log's R, G, B sums to this many mantissa bits (1 to 23; 23 keeps "
+                   "float32's): each within 2^-(BITS+1) relative, a smaller file (12: 1.2e-4)")
+        ->needs(log_option)
         ->capture_default_str();
     try {
         app.parse(argc, argv);

@@ -326,6 +326,11 @@ Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs) {
         return l.info.sample_begin == first.sample_begin && l.info.sample_end == first.sample_end;
     });
     PathLogInfo info = first;
+    // Different precisions merge at the coarsest: the finer logs' values are rounded to it when
+    // the result is written, and the result claims no more than its least precise part has.
+    for (const PathLog& l : logs) {
+        info.mantissa_bits = std::min(info.mantissa_bits, l.info.mantissa_bits);
+    }
     if (same_window && logs.size() > 1) {
         // Sample ranges: disjoint, and together one contiguous range.
         std::vector<std::pair<int, int>> ranges;

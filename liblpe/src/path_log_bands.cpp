@@ -2,10 +2,13 @@
 // first bytes, then all second bytes, ...), a pixel's keys sorted and stored as gaps, and G and B
 // as their bits XOR R's: the counts, keys, the exponent bytes of the values and the channels of
 // grey paths become long runs of small numbers or zeros that the codec packs well, while the
-// mantissa noise stays in planes of its own.
+// mantissa noise stays in planes of its own. A reduced-precision log (lpe/log_precision.h) has
+// its values rounded here, so that no log can claim a precision its bytes do not have.
 #include "path_log_bands.h"
 
 #include "path_log_sections.h"
+
+#include "lpe/log_precision.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +46,7 @@ struct BandEntries {
     const float* alpha = nullptr;
     const std::uint32_t* keys = nullptr;
     const LogValue* values = nullptr;
+    int mantissa_bits = kFullMantissaBits;  ///< the values are written rounded to this
 };
 
 std::string encode_planes(int y, int y_end, const BandEntries& band) {
@@ -58,6 +62,8 @@ std::string encode_planes(int y, int y_end, const BandEntries& band) {
     char* alpha = counts + 4 * n_pixels;
     char* gaps = alpha + 4 * n_pixels;
     char* rgb = gaps + 4 * n;  // 3n words: R, then G ^ R, then B ^ R
+    const int bits = band.mantissa_bits;
+    const bool rounded = bits < kFullMantissaBits;
     for (std::size_t p = 0; p < n_pixels; ++p) {
         scatter_word(counts, n_pixels, p, std::uint32_t(band.offsets[p + 1] - band.offsets[p]));
         scatter_word(alpha, n_pixels, p, bits_of(band.alpha[p]));
@@ -68,10 +74,15 @@ std::string encode_planes(int y, int y_end, const BandEntries& band) {
             const std::size_t i = std::size_t(e - first);
             scatter_word(gaps, n, i, band.keys[e] - next);
             next = band.keys[e] + 1;
-            const std::uint32_t r = bits_of(band.values[e].r);
+            LogValue v = band.values[e];
+            if (rounded) {
+                v = {round_to_mantissa_bits(v.r, bits), round_to_mantissa_bits(v.g, bits),
+                     round_to_mantissa_bits(v.b, bits)};
+            }
+            const std::uint32_t r = bits_of(v.r);
             scatter_word(rgb, 3 * n, i, r);
-            scatter_word(rgb, 3 * n, n + i, bits_of(band.values[e].g) ^ r);
-            scatter_word(rgb, 3 * n, 2 * n + i, bits_of(band.values[e].b) ^ r);
+            scatter_word(rgb, 3 * n, n + i, bits_of(v.g) ^ r);
+            scatter_word(rgb, 3 * n, 2 * n + i, bits_of(v.b) ^ r);
         }
     }
     return out;
@@ -107,9 +118,10 @@ std::string encode_band_v2(const PathLog& log, int y, int y_end) {
         }
     }
     if (in_order) {
-        return encode_planes(y, y_end,
-                             {last - first, &log.offsets[first], &log.alpha[first],
-                              log.entry_keys.data(), log.entry_values.data()});
+        return encode_planes(
+            y, y_end,
+            {last - first, &log.offsets[first], &log.alpha[first], log.entry_keys.data(),
+             log.entry_values.data(), log.info.mantissa_bits});
     }
     // A log not in the in-memory order: a canonical copy of the band.
     std::vector<std::uint64_t> offsets{0};
@@ -127,8 +139,9 @@ std::string encode_band_v2(const PathLog& log, int y, int y_end) {
         }
         offsets.push_back(keys.size());
     }
-    return encode_planes(
-        y, y_end, {last - first, offsets.data(), &log.alpha[first], keys.data(), values.data()});
+    return encode_planes(y, y_end,
+                         {last - first, offsets.data(), &log.alpha[first], keys.data(),
+                          values.data(), log.info.mantissa_bits});
 }
 
 bool read_band_shape_v2(std::string_view raw, std::size_t width, BandShape& shape) {

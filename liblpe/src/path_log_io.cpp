@@ -65,6 +65,12 @@ std::string whole_file(const std::string& path, bool& ok) {
 
 std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& path, int nthreads) {
     const PathLogInfo& info = log.info;
+    if (info.mantissa_bits < kMinMantissaBits || info.mantissa_bits > kFullMantissaBits) {
+        return {log_error(path, "cannot write: " + std::to_string(info.mantissa_bits)
+                                    + " mantissa bits; the format keeps "
+                                    + std::to_string(kMinMantissaBits) + " to "
+                                    + std::to_string(kFullMantissaBits))};
+    }
     const std::size_t band_count =
         std::size_t(std::max(0, (info.y1 - info.y0 + kBandRows - 1) / kBandRows));
     std::vector<std::string> bands(band_count);

@@ -38,6 +38,11 @@ std::string info_payload(const PathLogInfo& i, int version) {
         << "seed=" << i.seed << "\nintegrator=" << i.integrator << "\n"
         << "sampler=" << i.sampler << "\n"
         << "camera_kind=" << i.camera << "\nscene=" << i.scene << "\n";
+    // Only when reduced: a full-precision log's bytes are those of a log written before the
+    // field existed.
+    if (i.mantissa_bits < kFullMantissaBits) {
+        out << "mantissa_bits=" << i.mantissa_bits << "\n";
+    }
     return out.str();
 }
 
@@ -118,6 +123,19 @@ bool parse_info(const std::string& path,
     const auto sampler = fields.find("sampler");
     info.sampler = sampler != fields.end() ? sampler->second : v[0] == 1 ? "independent" : "sobol";
     info.scene = fields["scene"];
+    // Absent in full-precision logs, and in every log written before the field existed.
+    info.mantissa_bits = kFullMantissaBits;
+    if (const auto bits = fields.find("mantissa_bits"); bits != fields.end()) {
+        long long value = 0;
+        if (!parse_int(bits->second, value) || value < kMinMantissaBits
+            || value > kFullMantissaBits) {
+            error = log_error(path, "corrupt: the header field 'mantissa_bits' is '" + bits->second
+                                        + "', not a number from " + std::to_string(kMinMantissaBits)
+                                        + " to " + std::to_string(kFullMantissaBits));
+            return false;
+        }
+        info.mantissa_bits = int(value);
+    }
     if (v[1] <= 0 || v[2] <= 0 || v[1] > 65536 || v[2] > 65536 || info.x0 < 0 || info.y0 < 0
         || info.x1 > info.width || info.y1 > info.height || info.x0 >= info.x1 || info.y0 >= info.y1
         || info.sample_begin < 0 || info.sample_end <= info.sample_begin

@@ -174,6 +174,46 @@ add_test(NAME cli.log_check_method_limits
 set_tests_properties(cli.log_check_method_limits PROPERTIES FIXTURES_REQUIRED bsdf_log
                      LABELS "diagnostics")
 
+# Reduced-precision logs (--log-mantissa-bits): a bad value is a usage error that writes
+# nothing; info, eval and check say the precision; merge takes the coarsest and cannot refine.
+lpe_render_cli_test(bad_log_mantissa_bits 2 ${FURNACE} -o ${SCRATCH} --log never.lpl
+                    --log-mantissa-bits 0)
+lpe_render_cli_test(log_mantissa_bits_without_log 2 ${FURNACE} -o ${SCRATCH}
+                    --log-mantissa-bits 12)
+add_test(NAME cli.render_bad_log_mantissa_bits_writes_nothing
+         COMMAND bash -c "rm -f nothing.exr nothing.lpl; \"$0\" \"$1\" -o nothing.exr --log nothing.lpl --log-mantissa-bits 24 --res 8x8 --spp 1 -q; test $? = 2 && test ! -e nothing.exr && test ! -e nothing.lpl"
+                 $<TARGET_FILE:lpe-render> ${FURNACE})
+add_test(NAME cli.log_render_rounded
+         COMMAND $<TARGET_FILE:lpe-render> ${CORNELL} -o log_render_rounded.exr --res 32x32 -q
+                 --log rounded.lpl --log-prefix 2 --samples 8:16 --log-mantissa-bits 10)
+set_tests_properties(cli.render_bad_log_mantissa_bits_writes_nothing PROPERTIES LABELS "diagnostics")
+set_tests_properties(cli.log_render_rounded PROPERTIES FIXTURES_SETUP rounded_log
+                     LABELS "diagnostics")
+function(lpe_rounded_log_test name status expected)
+    add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${status} ${expected}
+                                      $<TARGET_FILE:lpe-comp> ${ARGN})
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "small_log;rounded_log"
+                         LABELS "diagnostics")
+endfunction()
+lpe_rounded_log_test(log_info_rounded 0
+    "re:values:       rounded to 10 mantissa bits: each sum within 4.9e-04 of its value" info rounded.lpl)
+lpe_rounded_log_test(log_info_full 0 "re:values:       full float32 \\(23 mantissa bits\\)"
+    info small.lpl)
+lpe_rounded_log_test(log_info_rounded_json 0 "re:\"mantissa_bits\": 10, \"value_rounding_bound\": 0.00048828"
+    --json info rounded.lpl)
+lpe_rounded_log_test(log_eval_rounded 0
+    "re:exact.*values: rounded to 10 mantissa bits.*'exact' is about which paths a layer takes"
+    eval rounded.lpl --aov-file ${PARTITION})
+lpe_rounded_log_test(log_check_rounded 0
+    "re:back to beauty: .*\\(within float summation\\).*values: rounded to 10 mantissa bits.*within 0.000488281 of the renderer's own"
+    check --log rounded.lpl --aov-file ${PARTITION})
+lpe_rounded_log_test(log_merge_mixed_precision 0
+    "re:note: the logs differ in precision. the merged log takes the coarsest, rounded to 10 mantissa bits"
+    merge small.lpl rounded.lpl -o merged_rounded.lpl)
+lpe_rounded_log_test(log_merge_cannot_refine 2
+    "re:--log-mantissa-bits 16: the inputs' values are already rounded to 10 mantissa bits"
+    merge rounded.lpl -o never.lpl --log-mantissa-bits 16)
+
 # lpe-comp run: comp files on a log at the default key prefix, on EXRs, and their refusals.
 set(COMPS ${CMAKE_CURRENT_SOURCE_DIR}/inputs/comp)
 set(BEAUTY_SPLIT ${PROJECT_SOURCE_DIR}/examples/comp/beauty_split.toml)
@@ -215,6 +255,23 @@ lpe_run_cli_test(run_partial_fails 1
     $<TARGET_FILE:lpe-comp> run ${COMPS}/partial.toml --log run.lpl -o run_partial)
 lpe_run_cli_test(run_partial_with_remainder 0 "re:remainder +exact.*result: the comp adds back up"
     $<TARGET_FILE:lpe-comp> run ${COMPS}/partial_with_remainder.toml --log run.lpl -o run_remainder)
+# The example comp on the same log rounded to 10 mantissa bits (merge rounds it): still certified,
+# and its layers still add back up to its beauty, in lpe-comp and in oiiotool.
+add_test(NAME cli.run_round_log
+         COMMAND $<TARGET_FILE:lpe-comp> merge run.lpl -o run_rounded.lpl --log-mantissa-bits 10)
+set_tests_properties(cli.run_round_log PROPERTIES FIXTURES_REQUIRED run_log
+                     FIXTURES_SETUP run_rounded LABELS "diagnostics")
+lpe_run_cli_test(run_beauty_split_rounded 0
+    "re:rounded to 10 mantissa bits.*ok +back to beauty: the layers partition C\\.\\*.*ok +the layers' pixels sum to the beauty.*result: the comp adds back up to the beauty"
+    $<TARGET_FILE:lpe-comp> run ${BEAUTY_SPLIT} --log run_rounded.lpl -o run_rounded_out)
+add_test(NAME cli.run_rounded_back_to_beauty_oiiotool
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/back_to_beauty.sh run_rounded_out/layers.exr 1e-5
+                 background emission lighting gi_lights gi_emissive gi_environment specular
+                 reflection coat sheen refraction sss remainder)
+set_tests_properties(cli.run_beauty_split_rounded PROPERTIES FIXTURES_REQUIRED "run_log;run_rounded"
+                     FIXTURES_SETUP run_rounded_outputs)
+set_tests_properties(cli.run_rounded_back_to_beauty_oiiotool PROPERTIES
+                     FIXTURES_REQUIRED "run_rounded;run_rounded_outputs" LABELS "diagnostics")
 # Layers from an EXR by name, as from another renderer.
 add_test(NAME cli.run_exr_layers
          COMMAND $<TARGET_FILE:lpe-comp> eval run.lpl --aov lighting --aov gi

@@ -5,6 +5,7 @@
 
 #include "lpe/alphabet.h"
 #include "lpe/diagnostic.h"
+#include "lpe/log_precision.h"
 #include "lpe/path_key.h"
 
 #include <cstdint>
@@ -30,6 +31,9 @@ struct PathLogInfo {
     std::string integrator;
     std::string sampler;  ///< "sobol" or "independent"
     std::string scene;
+    /// The values' precision: a log written with fewer than kFullMantissaBits has every R, G and
+    /// B sum rounded to this many mantissa bits (round_to_mantissa_bits; the writer rounds).
+    int mantissa_bits = kFullMantissaBits;
     KindId camera = 0;
     VertexKindTable kinds;
 
@@ -156,7 +160,8 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles);
 
 /// Writes the log in format version 2 (temporary file, then rename), compressing its bands on
 /// up to `nthreads` threads (0: all cores); the bytes are the same for any thread count. A pixel
-/// whose entries are not in increasing key order is written sorted, repeated keys summed.
+/// whose entries are not in increasing key order is written sorted, repeated keys summed. With
+/// info.mantissa_bits below kFullMantissaBits every value is written rounded to it.
 /// Returns the errors, empty on success.
 std::vector<Diagnostic> write_path_log(const PathLog& log,
                                        const std::string& path,
@@ -170,7 +175,9 @@ bool is_path_log_file(const std::string& path);
 
 /// Combines logs of the same shot rendered with disjoint sample ranges (same window) or
 /// disjoint windows (same samples) into the log a single render would have written. Refuses
-/// logs of different shots, settings or kind tables with a message naming the difference.
+/// logs of different shots, settings or kind tables with a message naming the difference. Logs
+/// of different precisions merge at the coarsest one: the result's mantissa_bits is the least
+/// of the inputs' (its values are rounded to it when written).
 Expected<PathLog> merge_path_logs(const std::vector<PathLog>& logs);
 
 /// One AOV evaluated from a log: the certainly matching energy per pixel, and what is ambiguous.

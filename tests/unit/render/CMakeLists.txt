@@ -15,6 +15,10 @@ lpe_add_gtest(events_test SOURCES events_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(determinism_test SOURCES determinism_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_test SOURCES path_log_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_file_test SOURCES path_log_file_test.cpp LIBS lpe::render LABELS unit)
+# The precision test re-encodes a log's header itself (zstd, and zlib's CRC-32).
+find_package(ZLIB REQUIRED)
+lpe_add_gtest(path_log_precision_test SOURCES path_log_precision_test.cpp
+    LIBS lpe::render zstd::libzstd_shared ZLIB::ZLIB LABELS unit)
 lpe_add_gtest(path_log_eval_test SOURCES path_log_eval_test.cpp LIBS lpe::render TBB::tbb
     LABELS unit)
 lpe_add_gtest(math_test SOURCES math_test.cpp LIBS lpe::render LABELS unit)
