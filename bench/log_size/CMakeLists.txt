@@ -18,3 +18,7 @@ if(LIBDEFLATE_FOUND)
     target_link_libraries(codec_study PRIVATE PkgConfig::LIBDEFLATE)
     target_compile_definitions(codec_study PRIVATE LPE_HAVE_LIBDEFLATE)
 endif()
+
+# precision_study measures what reduced-precision logs save and cost (docs/pathlog.md 6).
+add_executable(precision_study precision_study.cpp)
+target_link_libraries(precision_study PRIVATE lpe::lpe lpe::comp lpe_warnings)
