@@ -31,7 +31,8 @@ add_library(lpe::render ALIAS lpe_render)
 target_include_directories(lpe_render PUBLIC include PRIVATE src)
 target_link_libraries(lpe_render
     PUBLIC lpe::lpe
-    PRIVATE lpe_warnings embree TBB::tbb TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)
+    PRIVATE lpe_warnings embree TBB::tbb TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
+            OpenEXR::OpenEXR)
 # The renderer never reads errno: without it, std::sqrt is one instruction instead of a test and
 # a library call for negative arguments. Results are the same bits either way.
 target_compile_options(lpe_render PRIVATE -fno-math-errno)

@@ -251,6 +251,7 @@ int run(const Options& o) {
     exr.half = o.half;
     exr.variance = o.variance;
     exr.data = o.data;
+    exr.threads = o.threads;
     exr.attributes = {{"lpe:scene", o.scene},
                       {"lpe:integrator", render::integrator_name(settings.integrator)},
                       {"lpe:sampler", render::sampler_name(settings.sampler)},

@@ -14,7 +14,9 @@ struct ExrOptions {
     bool half = false;      ///< half-float channels, clamped to +-65504 (the largest half)
     bool variance = false;  ///< add variance.R/G/B: the variance of each pixel's mean
     bool data = false;      ///< add depth.Z, N.X/Y/Z and albedo.R/G/B of the camera rays' hits
-    std::vector<std::pair<std::string, std::string>> attributes;  ///< extra string metadata
+    int threads = 0;  ///< threads compressing the file (0 = all cores; the first call sets it)
+    /// Extra string attributes, stored under these names as they are (EXR names: "Software").
+    std::vector<std::pair<std::string, std::string>> attributes;
 };
 
 /// Writes to a temporary file beside `path` and renames it, so a failure leaves no partial file

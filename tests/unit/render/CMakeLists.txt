@@ -8,6 +8,9 @@ lpe_add_gtest(gltf_materials_test SOURCES gltf_materials_test.cpp
     LIBS ${LPE_GLTF_TEST_LIBS} LABELS unit)
 lpe_add_gtest(gltf_scene_test SOURCES gltf_scene_test.cpp LIBS ${LPE_GLTF_TEST_LIBS} LABELS unit)
 lpe_add_gtest(texture_test SOURCES texture_test.cpp LIBS lpe::render LABELS unit)
+# The EXR writer, read back with OpenImageIO as other readers would.
+lpe_add_gtest(exr_output_test SOURCES exr_output_test.cpp LIBS lpe::render OpenImageIO::OpenImageIO
+    LABELS unit)
 
 # The path tracer: analytic answers (statistical), light path events, determinism.
 lpe_add_gtest(integrator_test SOURCES integrator_test.cpp LIBS lpe::render LABELS stats)
