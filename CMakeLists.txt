@@ -27,6 +27,7 @@ endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 include(DebianDeps)
+include(GNUInstallDirs)
 
 add_subdirectory(liblpe)
 add_subdirectory(librender)

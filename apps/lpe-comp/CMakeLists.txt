@@ -11,3 +11,4 @@ add_executable(lpe-comp
     run_command.cpp
 )
 target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe::comp lpe_app_common CLI11::CLI11 lpe_warnings)
+install(TARGETS lpe-comp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,9 +1,8 @@
 // Texture lookups (bilinear, repeat wrapping) and reading images into linear float textures.
+#include "image_reader.h"
 #include "texture_io.h"
 
 #include "render/scene.h"
-
-#include <OpenImageIO/imageio.h>
 
 #include <array>
 #include <cmath>
@@ -153,6 +152,45 @@ std::string first_line(std::string text) {
     return text.empty() ? std::string("unknown error") : text;
 }
 
+/// Where the image reader module puts a file's pixels: it asks once it knows the layout, so that
+/// the size check and the buffer stay on this side.
+struct TexelDestination {
+    ColorEncoding encoding = ColorEncoding::Linear;
+    SourceLayout layout;
+    std::vector<float> values;
+    std::string refusal;  ///< why allocate_texels returned null
+};
+
+/// The module's LpeImageDestination. Nothing may throw into the module: failures are refusals.
+float* allocate_texels(void* context, const LpeImageLayout* file) {
+    auto& d = *static_cast<TexelDestination*>(context);
+    try {
+        constexpr long long kMaxTexels = 1LL << 31;
+        if (file->width <= 0 || file->height <= 0 || file->channels <= 0
+            || static_cast<long long>(file->width) * file->height * file->channels > kMaxTexels) {
+            d.refusal = "unsupported image size " + std::to_string(file->width) + "x"
+                        + std::to_string(file->height) + " with " + std::to_string(file->channels)
+                        + " channels";
+            return nullptr;
+        }
+        d.layout.width = file->width;
+        d.layout.height = file->height;
+        d.layout.channels = std::min(file->channels, 4);
+        d.layout.alpha_channel = file->alpha_channel >= 0 && file->alpha_channel < 4
+                                     ? file->alpha_channel
+                                     : (d.layout.channels == 2 ? 1 : -1);
+        d.layout.decode_srgb = d.encoding == ColorEncoding::Srgb && file->is_float == 0;
+        d.layout.from_8bit = file->is_8bit != 0;
+        d.values.resize(static_cast<std::size_t>(file->width)
+                        * static_cast<std::size_t>(file->height)
+                        * static_cast<std::size_t>(d.layout.channels));
+        return d.values.data();
+    } catch (const std::exception& e) {
+        d.refusal = e.what();
+        return nullptr;
+    }
+}
+
 }  // namespace
 
 Rgb Texture::sample(float u, float v) const {
@@ -172,41 +210,23 @@ float Texture::alpha(float u, float v) const {
 
 Expected<std::shared_ptr<Texture>> read_texture_file(const std::string& path,
                                                      ColorEncoding encoding) {
+    const ImageReader& reader = image_reader();
+    if (reader.read == nullptr) {
+        return read_error(path, reader.error);
+    }
+    TexelDestination destination;
+    destination.encoding = encoding;
+    char error[1024] = "";
+    switch (reader.read(path.c_str(), allocate_texels, &destination, error, sizeof error)) {
+        case kLpeImageRead:
+            break;
+        case kLpeImageRefused:
+            return read_error(path, destination.refusal);
+        default:
+            return read_error(path, first_line(error));
+    }
     try {
-        // PNG and TIFF keep colour and alpha apart, as glTF means them; without this hint
-        // OpenImageIO would premultiply the colour on reading.
-        OIIO::ImageSpec config;
-        config.attribute("oiio:UnassociatedAlpha", 1);
-        auto input = OIIO::ImageInput::open(path, &config);
-        if (!input) {
-            return read_error(path, first_line(OIIO::geterror()));
-        }
-        const OIIO::ImageSpec& spec = input->spec();
-        constexpr long long kMaxTexels = 1LL << 31;
-        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0
-            || static_cast<long long>(spec.width) * spec.height * spec.nchannels > kMaxTexels) {
-            return read_error(path, "unsupported image size " + std::to_string(spec.width) + "x"
-                                        + std::to_string(spec.height) + " with "
-                                        + std::to_string(spec.nchannels) + " channels");
-        }
-        SourceLayout layout;
-        layout.width = spec.width;
-        layout.height = spec.height;
-        layout.channels = std::min(spec.nchannels, 4);
-        layout.alpha_channel = spec.alpha_channel >= 0 && spec.alpha_channel < 4
-                                   ? spec.alpha_channel
-                                   : (layout.channels == 2 ? 1 : -1);
-        layout.decode_srgb = encoding == ColorEncoding::Srgb && !spec.format.is_floating_point();
-        layout.from_8bit = spec.format == OIIO::TypeDesc::UINT8;
-
-        std::vector<float> values(static_cast<std::size_t>(spec.width)
-                                  * static_cast<std::size_t>(spec.height)
-                                  * static_cast<std::size_t>(layout.channels));
-        if (!input->read_image(0, 0, 0, layout.channels, OIIO::TypeDesc::FLOAT, values.data())) {
-            return read_error(path, first_line(input->geterror()));
-        }
-        input->close();
-        return make_texture(layout, values, path);
+        return make_texture(destination.layout, destination.values, path);
     } catch (const std::exception& e) {
         return read_error(path, e.what());
     }

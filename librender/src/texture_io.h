@@ -1,5 +1,6 @@
-// Reading images into Textures: files through OpenImageIO, embedded glTF images from the pixels
-// stb decoded; sRGB-encoded integer data becomes linear on the way in.
+// Reading images into Textures: files through OpenImageIO (in the image reader module, loaded on
+// the first file), embedded glTF images from the pixels stb decoded; sRGB-encoded integer data
+// becomes linear on the way in.
 #pragma once
 
 #include "lpe/diagnostic.h"
@@ -17,7 +18,8 @@ enum class ColorEncoding { Linear, Srgb };
 
 /// Reads subimage 0, mip level 0 of `path` with OpenImageIO as linear float RGB or RGBA: gray
 /// becomes RGB, gray + alpha RGBA, channels past RGBA are dropped; alpha is never decoded.
-/// Errors say "cannot read '<path>': <reason>" with no file prefix; the caller adds its own.
+/// Errors say "cannot read '<path>': <reason>" with no file prefix; the caller adds its own. The
+/// first call loads the image reader module; if it cannot, every call says why.
 Expected<std::shared_ptr<Texture>> read_texture_file(const std::string& path,
                                                      ColorEncoding encoding);
 

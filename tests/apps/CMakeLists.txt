@@ -87,6 +87,20 @@ add_test(NAME cli.render_report
                  "--aov=direct=C<RD>L")
 set_tests_properties(cli.render_method_limits_light cli.render_report PROPERTIES LABELS "diagnostics")
 
+# The image reader module: renders without image files never load it (nor OpenImageIO), and a
+# render that needs it and cannot load it says so. LPE_IMAGE_READER replaces the search path.
+set(NO_READER "LPE_IMAGE_READER=/nonexistent/lpe_image_reader.so")
+set(ENVIRONMENT_IMAGE ${CMAKE_CURRENT_SOURCE_DIR}/inputs/environment_image.gltf)
+lpe_render_cli_test(image_reader_missing 2 ${ENVIRONMENT_IMAGE} -o ${SCRATCH} --res 8x8 --spp 1 -q)
+add_test(NAME cli.render_without_images_needs_no_image_reader
+         COMMAND $<TARGET_FILE:lpe-render> ${POINT_LIGHT} -o no_reader.exr --res 8x8 --spp 1 -q)
+set_tests_properties(cli.render_image_reader_missing cli.render_without_images_needs_no_image_reader
+                     PROPERTIES ENVIRONMENT ${NO_READER})
+add_test(NAME cli.render_does_not_link_openimageio
+         COMMAND bash -c "! ldd \"$1\" | grep OpenImageIO" ldd_check $<TARGET_FILE:lpe-render>)
+set_tests_properties(cli.render_without_images_needs_no_image_reader
+                     cli.render_does_not_link_openimageio PROPERTIES LABELS "diagnostics")
+
 add_test(NAME cli.render_failure_leaves_output_intact
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_intact.sh $<TARGET_FILE:lpe-render>
                  ${CMAKE_CURRENT_SOURCE_DIR}/inputs/malformed.gltf)
