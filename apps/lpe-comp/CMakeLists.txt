@@ -9,6 +9,7 @@ add_executable(lpe-comp
     info_command.cpp
     merge_command.cpp
     run_command.cpp
+    energy_notes.cpp
 )
 target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe::comp lpe_app_common CLI11::CLI11 lpe_warnings)
 install(TARGETS lpe-comp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 // lpe-comp check --aov NAME=EXPR...: whether the AOVs partition a universe (default the
 // beauty, C.*), with the shortest path behind every overlap and gap.
 #include "commands.h"
+#include "energy_notes.h"
 #include "report.h"
 
 #include "comp/checks.h"
@@ -53,9 +54,12 @@ std::optional<comp::EnergyReport> energy_report(const PathLog& log,
     return comp::energy_report(log, compiled, *u);
 }
 
+// With a log (log and energy both set), each overlap and gap carries its share of the energy.
 void print_json(const std::vector<NamedExpression>& aovs,
                 const CheckArgs& args,
-                const PartitionReport& report) {
+                const PartitionReport& report,
+                const PathLog* log,
+                const comp::EnergyReport* energy) {
     std::cout << "{\"universe\": " << json_string(args.universe) << ", \"aovs\": [";
     for (std::size_t i = 0; i < aovs.size(); ++i) {
         std::cout << (i ? ", " : "") << "{\"name\": " << json_string(aovs[i].name)
@@ -69,7 +73,12 @@ void print_json(const std::vector<NamedExpression>& aovs,
         const auto& o = report.overlaps[i];
         std::cout << (i ? ", " : "") << "{\"first\": " << json_string(aovs[o.first].name)
                   << ", \"second\": " << json_string(aovs[o.second].name)
-                  << ", \"witness\": " << json_string(format_path(o.witness)) << "}";
+                  << ", \"witness\": " << json_string(format_path(o.witness));
+        if (energy != nullptr) {
+            std::cout << ", \"energy_fraction\": "
+                      << energy->fraction(energy->overlap_between(o.first, o.second));
+        }
+        std::cout << "}";
     }
     std::cout << "], \"gaps\": [";
     for (std::size_t i = 0; i < report.gaps.size(); ++i) {
@@ -85,12 +94,31 @@ void print_json(const std::vector<NamedExpression>& aovs,
     for (std::size_t i = 0; i < report.empty_aovs.size(); ++i) {
         std::cout << (i ? ", " : "") << json_string(aovs[report.empty_aovs[i]].name);
     }
-    std::cout << "]}\n";
+    std::cout << "]";
+    if (energy != nullptr) {
+        std::cout << ", \"energy\": {\"overlap_fraction\": " << energy->fraction(energy->overlap)
+                  << ", \"gap_fraction\": " << energy->fraction(energy->gap)
+                  << ", \"undecided_fraction\": " << energy->fraction(energy->ambiguous)
+                  << ", \"gap_witnesses\": [";
+        for (std::size_t i = 0; i < report.gaps.size(); ++i) {
+            std::cout << (i ? ", " : "")
+                      << "{\"witness\": " << json_string(format_path(report.gaps[i]))
+                      << ", \"fraction\": "
+                      << energy->fraction(
+                             energy->witness_energy(*log, report.gaps[i], comp::KeyFate::Gap))
+                      << "}";
+        }
+        std::cout << "], \"heaviest_gaps\": " << heaviest_gaps_json(*energy, *log, args.gaps)
+                  << "}";
+    }
+    std::cout << "}\n";
 }
 
 void print_text(const std::vector<NamedExpression>& aovs,
                 const CheckArgs& args,
-                const PartitionReport& report) {
+                const PartitionReport& report,
+                const PathLog* log,
+                const comp::EnergyReport* energy) {
     std::size_t width = 0;
     for (const NamedExpression& aov : aovs) {
         width = std::max(width, aov.name.size());
@@ -108,13 +136,16 @@ void print_text(const std::vector<NamedExpression>& aovs,
     }
     for (const auto& o : report.overlaps) {
         std::cout << "overlap:  `" << format_path(o.witness) << "` is in both "
-                  << aovs[o.first].name << " and " << aovs[o.second].name << "\n";
+                  << aovs[o.first].name << " and " << aovs[o.second].name
+                  << (energy != nullptr ? overlap_energy_note(*energy, o.first, o.second) : "")
+                  << "\n";
     }
     if (report.gaps.empty()) {
         std::cout << "covers:   yes\n";
     }
     for (const Path& gap : report.gaps) {
-        std::cout << "gap:      `" << format_path(gap) << "` is in no AOV\n";
+        std::cout << "gap:      `" << format_path(gap) << "` is in no AOV"
+                  << (energy != nullptr ? gap_energy_note(*energy, *log, gap) : "") << "\n";
     }
     for (const auto& o : report.outside) {
         std::cout << "outside:  `" << format_path(o.witness) << "` is in " << aovs[o.aov].name
@@ -231,9 +262,9 @@ int run_exr_check(const CheckArgs& args, const GlobalOptions& options) {
             check_partition(named, *universe, args.gaps, state_limit(options.max_states));
         if (report) {
             if (options.json) {
-                print_json(named, args, *report);
+                print_json(named, args, *report, nullptr, nullptr);
             } else {
-                print_text(named, args, *report);
+                print_text(named, args, *report, nullptr, nullptr);
             }
         }
     }
@@ -332,18 +363,21 @@ int run_check(CheckArgs args, const GlobalOptions& options) {
     }
     const bool numeric_ok =
         !energy || (energy->sum.within(args.tolerance) && energy->ambiguous == 0);
+    const PathLog* log_read = log ? &*log : nullptr;
+    const comp::EnergyReport* energy_read = energy ? &*energy : nullptr;
     if (options.json) {
-        print_json(aovs, args, *report);
+        print_json(aovs, args, *report, log_read, energy_read);
     } else {
-        print_text(aovs, args, *report);
+        print_text(aovs, args, *report, log_read, energy_read);
     }
     if (energy) {
         std::ostream& out = options.json ? std::cerr : std::cout;
         out << "in this render (" << args.log << "): overlaps carry "
             << 100 * energy->fraction(energy->overlap) << "% of the universe's energy, gaps "
             << 100 * energy->fraction(energy->gap) << "%, undecided keys "
-            << 100 * energy->fraction(energy->ambiguous) << "%\n"
-            << "back to beauty: max absolute error " << energy->sum.max_absolute_error
+            << 100 * energy->fraction(energy->ambiguous) << "%\n";
+        print_heaviest_gaps(out, *energy, *log, args.gaps, "");
+        out << "back to beauty: max absolute error " << energy->sum.max_absolute_error
             << ", max relative error " << energy->sum.max_relative_error
             << (numeric_ok ? " (within float summation)\n" : " (FAILED)\n");
         if (const int bits = log->info.mantissa_bits; bits < kFullMantissaBits) {

@@ -5,6 +5,7 @@
 // Everything is computed before anything is written, and every file is written to a temporary
 // name and renamed: bad input leaves earlier outputs as they were.
 #include "commands.h"
+#include "energy_notes.h"
 #include "layer_flags.h"
 #include "report.h"
 
@@ -189,12 +190,6 @@ std::optional<std::string> resolve_colour_space(const std::string& tagged,
     return std::nullopt;
 }
 
-std::string percent(double fraction) {
-    std::ostringstream out;
-    out << std::setprecision(3) << 100 * fraction << "%";
-    return out.str();
-}
-
 struct Outcome {
     std::ostringstream report;        ///< for people: the terminal and the report file
     std::vector<std::string> layers;  ///< for --json: one object per layer
@@ -248,10 +243,12 @@ bool check_over_log(const PathLog& log,
     report << "          " << names << " = " << whole.source << "\n";
     for (const auto& o : symbolic->overlaps) {
         report << "          overlap: `" << format_path(o.witness) << "` is in both "
-               << parts[o.first].name << " and " << parts[o.second].name << "\n";
+               << parts[o.first].name << " and " << parts[o.second].name
+               << overlap_energy_note(energy, o.first, o.second) << "\n";
     }
     for (const Path& gap : symbolic->gaps) {
-        report << "          gap: `" << format_path(gap) << "` is in no layer\n";
+        report << "          gap: `" << format_path(gap) << "` is in no layer"
+               << gap_energy_note(energy, log, gap) << "\n";
     }
     for (const auto& o : symbolic->outside) {
         report << "          outside: `" << format_path(o.witness) << "` is in "
@@ -260,8 +257,9 @@ bool check_over_log(const PathLog& log,
     report << "          symbolic: " << (symbolic->partitions() ? "partition" : "NOT a partition")
            << "; energy in overlaps " << percent(energy.fraction(energy.overlap)) << ", gaps "
            << percent(energy.fraction(energy.gap)) << ", undecided "
-           << percent(energy.fraction(energy.ambiguous)) << "\n"
-           << "          numeric: max absolute error " << energy.sum.max_absolute_error
+           << percent(energy.fraction(energy.ambiguous)) << "\n";
+    print_heaviest_gaps(report, energy, log, 3, "          ");
+    report << "          numeric: max absolute error " << energy.sum.max_absolute_error
            << ", max relative error " << energy.sum.max_relative_error << " (tolerance "
            << tolerance << ")\n";
     std::string json_parts;
@@ -283,6 +281,7 @@ bool check_over_log(const PathLog& log,
         + witnesses + "], \"energy_overlap\": " + json_number(energy.fraction(energy.overlap))
         + ", \"energy_gap\": " + json_number(energy.fraction(energy.gap))
         + ", \"energy_undecided\": " + json_number(energy.fraction(energy.ambiguous))
+        + ", \"heaviest_gaps\": " + heaviest_gaps_json(energy, log, 3)
         + ", \"max_absolute_error\": " + json_number(energy.sum.max_absolute_error)
         + ", \"max_relative_error\": " + json_number(energy.sum.max_relative_error) + "}");
     return ok;

@@ -4,6 +4,7 @@
 #include "comp/layers_exr.h"
 #include "lpe/parser.h"
 #include "lpe/path_key.h"
+#include "lpe/path_notation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,9 +55,9 @@ EnergyReport energy_report(const PathLog& log,
     expressions.push_back(&universe);
     const KeyVerdicts verdicts(log, expressions);
     const std::size_t n = aovs.size();
-    enum class Fate { Outside, Once, Overlap, Gap, Ambiguous };
-    std::vector<Fate> fate;
-    fate.reserve(log.keys.size());
+    EnergyReport r;
+    r.aov_count = n;
+    r.fates.reserve(log.keys.size());
     for (std::size_t k = 0; k < log.keys.size(); ++k) {
         const Verdict in_universe = verdicts.verdict(k, n);
         int yes = 0;
@@ -66,20 +67,40 @@ EnergyReport energy_report(const PathLog& log,
             yes += v == Verdict::Yes ? 1 : 0;
             unsure = unsure || v == Verdict::Ambiguous;
         }
-        fate.push_back(unsure                       ? Fate::Ambiguous
-                       : in_universe == Verdict::No ? Fate::Outside
-                       : yes == 0                   ? Fate::Gap
-                       : yes == 1                   ? Fate::Once
-                                                    : Fate::Overlap);
+        r.fates.push_back(unsure                       ? KeyFate::Ambiguous
+                          : in_universe == Verdict::No ? KeyFate::Outside
+                          : yes == 0                   ? KeyFate::Gap
+                          : yes == 1                   ? KeyFate::Once
+                                                       : KeyFate::Overlap);
     }
-    EnergyReport r;
+    r.key_energy.assign(log.keys.size(), 0.0);
     for (std::size_t e = 0; e < log.entry_keys.size(); ++e) {
         const double l = luminance(log.entry_values[e]);
-        const Fate f = fate[log.entry_keys[e]];
-        r.universe += f == Fate::Outside ? 0.0 : l;
-        r.overlap += f == Fate::Overlap ? l : 0.0;
-        r.gap += f == Fate::Gap ? l : 0.0;
-        r.ambiguous += f == Fate::Ambiguous ? l : 0.0;
+        r.key_energy[log.entry_keys[e]] += l;
+        const KeyFate f = r.fates[log.entry_keys[e]];
+        r.universe += f == KeyFate::Outside ? 0.0 : l;
+        r.overlap += f == KeyFate::Overlap ? l : 0.0;
+        r.gap += f == KeyFate::Gap ? l : 0.0;
+        r.ambiguous += f == KeyFate::Ambiguous ? l : 0.0;
+    }
+    // Which pairs of AOVs share each overlapping key's energy.
+    r.pair_energy.assign(n * n, 0.0);
+    std::vector<std::size_t> takers;
+    for (std::size_t k = 0; k < log.keys.size(); ++k) {
+        if (r.fates[k] != KeyFate::Overlap) {
+            continue;
+        }
+        takers.clear();
+        for (std::size_t j = 0; j < n; ++j) {
+            if (verdicts.verdict(k, j) == Verdict::Yes) {
+                takers.push_back(j);
+            }
+        }
+        for (std::size_t i : takers) {
+            for (std::size_t j : takers) {
+                r.pair_energy[i * n + j] += i != j ? r.key_energy[k] : 0.0;
+            }
+        }
     }
     // Numeric back to beauty: the layers' sum against the universe's own layer, per pixel. The
     // layers and the universe in one pass over the log.
@@ -95,6 +116,35 @@ EnergyReport energy_report(const PathLog& log,
     }
     r.sum = check_sum(parts, universe_image);
     return r;
+}
+
+std::vector<std::size_t> EnergyReport::heaviest(KeyFate fate, std::size_t count) const {
+    std::vector<std::size_t> keys;
+    for (std::size_t k = 0; k < fates.size(); ++k) {
+        if (fates[k] == fate && key_energy[k] > 0) {
+            keys.push_back(k);
+        }
+    }
+    const auto heavier = [&](std::size_t a, std::size_t b) {
+        return key_energy[a] != key_energy[b] ? key_energy[a] > key_energy[b] : a < b;
+    };
+    const std::size_t kept = std::min(count, keys.size());
+    std::partial_sort(keys.begin(), keys.begin() + std::ptrdiff_t(kept), keys.end(), heavier);
+    keys.resize(kept);
+    return keys;
+}
+
+double EnergyReport::witness_energy(const PathLog& log, const Path& witness, KeyFate fate) const {
+    const std::optional<PathKey> key = key_of_path(witness, log.info.kinds, log.info.prefix_length);
+    if (!key) {
+        return 0;
+    }
+    for (std::size_t k = 0; k < log.keys.size(); ++k) {
+        if (log.keys[k] == *key) {
+            return fates[k] == fate ? key_energy[k] : 0.0;
+        }
+    }
+    return 0;
 }
 
 Expected<std::vector<std::size_t>> aovs_empty_in(const std::vector<NamedExpression>& aovs,

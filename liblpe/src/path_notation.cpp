@@ -198,4 +198,40 @@ std::string format_path(const Path& path) {
     return out;
 }
 
+std::string format_key(const PathKey& key, const VertexKindTable& kinds) {
+    std::string out = "C";
+    for (KindId k : key.prefix) {
+        out += " " + format_vertex(kinds[k]);
+    }
+    if (!key.exact()) {
+        out += " (" + std::to_string(key.middle_length)
+               + (key.middle_length == 1 ? " vertex " : " vertices ")
+               + (key.middle.size() == 1 ? "of " : "among ");
+        for (std::size_t i = 0; i < key.middle.size(); ++i) {
+            out += (i > 0 ? ", " : "") + format_vertex(kinds[key.middle[i]]);
+        }
+        out += ") " + format_vertex(kinds[KindId(key.last)]);
+    }
+    return out + " " + format_vertex(kinds[key.emitter]);
+}
+
+std::optional<PathKey> key_of_path(const Path& path, const VertexKindTable& kinds, int k) {
+    if (path.size() < 2) {
+        return std::nullopt;
+    }
+    std::vector<KindId> scattering;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+        const std::optional<KindId> id = kinds.find(path[i]);
+        if (!id) {
+            return std::nullopt;
+        }
+        scattering.push_back(*id);
+    }
+    const std::optional<KindId> emitter = kinds.find(path.back());
+    if (!emitter) {
+        return std::nullopt;
+    }
+    return make_key(scattering.data(), scattering.size(), *emitter, k);
+}
+
 }  // namespace lpe

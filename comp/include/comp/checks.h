@@ -8,6 +8,7 @@
 #include "lpe/automaton.h"
 #include "lpe/path_log.h"
 
+#include <cstdint>
 #include <vector>
 
 namespace lpe::comp {
@@ -29,6 +30,9 @@ SumCheck check_sum(const std::vector<const RgbImage*>& parts,
                    const RgbImage& target,
                    double floor = 1e-6);
 
+/// What a set of AOVs does with one key of the log.
+enum class KeyFate : std::uint8_t { Outside, Once, Overlap, Gap, Ambiguous };
+
 /// What a set of AOVs does with the energy of one render (luminance sums over the log).
 struct EnergyReport {
     double overlap = 0;    ///< in two or more AOVs
@@ -37,7 +41,22 @@ struct EnergyReport {
     double universe = 0;   ///< all of the universe's energy
     SumCheck sum;          ///< the AOVs' images summed against the universe's, means per pixel
 
+    std::vector<KeyFate> fates;       ///< per key of the log
+    std::vector<double> key_energy;   ///< per key: the luminance of its entries
+    std::size_t aov_count = 0;        ///< n, the AOVs the report is about
+    std::vector<double> pair_energy;  ///< n x n: [i * n + j] the energy both i and j take
+
     double fraction(double part) const { return universe > 0 ? part / universe : 0.0; }
+    /// The energy AOVs i and j both take (certain keys only).
+    double overlap_between(std::size_t i, std::size_t j) const {
+        return pair_energy[i * aov_count + j];
+    }
+    /// The `count` keys of that fate with the most energy, heaviest first (ties: lower key id
+    /// first); keys that carry none are left out.
+    std::vector<std::size_t> heaviest(KeyFate fate, std::size_t count) const;
+    /// The energy of the key a witness path is logged under, when that key has `fate` in this
+    /// report (a witness of a gap, say, whose key is a gap); 0 otherwise.
+    double witness_energy(const PathLog& log, const Path& witness, KeyFate fate) const;
 };
 
 /// Evaluates the AOVs and the universe over `log` and sorts its energy by fate.

@@ -10,7 +10,9 @@
 
 #include "lpe/alphabet.h"
 #include "lpe/diagnostic.h"
+#include "lpe/path_key.h"
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -23,5 +25,13 @@ Expected<Path> parse_path(std::string_view text);
 
 std::string format_vertex(const Vertex& vertex);
 std::string format_path(const Path& path);
+
+/// A path log's key in the same notation: an exact key as its path ("C R:D L:o=key"); a key
+/// with an order-free middle as "C R:D (3 vertices among R:D, T:S) R:D L:o=key", the prefix and
+/// the last vertex exact, then the emitter.
+std::string format_key(const PathKey& key, const VertexKindTable& kinds);
+/// The key with prefix length `k` that a well-formed path is logged under; nullopt when one of
+/// its vertices is not in `kinds` (no entry of a log with those kinds holds the path).
+std::optional<PathKey> key_of_path(const Path& path, const VertexKindTable& kinds, int k);
 
 }  // namespace lpe

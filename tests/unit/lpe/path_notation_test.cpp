@@ -63,3 +63,30 @@ TEST(PathNotationTest, RejectsMalformedPathsWithPositions) {
 
 }  // namespace
 }  // namespace lpe
+
+namespace lpe {
+namespace {
+
+TEST(PathNotationTest, KeysPrintAsPathsOrWithTheirOrderFreeMiddle) {
+    VertexKindTable kinds;
+    const KindId rd = kinds.intern(parse_vertex("R:D:o=floor").value()).value();
+    const KindId ts = kinds.intern(parse_vertex("T:S").value()).value();
+    const KindId light = kinds.intern(parse_vertex("L:o=key").value()).value();
+    const KindId chain[] = {rd, ts, ts, rd, rd};
+    EXPECT_EQ(format_key(make_key(chain, 2, light, 4), kinds), "C R:D:o=floor T:S L:o=key");
+    EXPECT_EQ(format_key(make_key(chain, 5, light, 1), kinds),
+              "C R:D:o=floor (3 vertices among R:D:o=floor, T:S) R:D:o=floor L:o=key");
+    EXPECT_EQ(format_key(make_key(chain, 3, light, 1), kinds),
+              "C R:D:o=floor (1 vertex of T:S) T:S L:o=key");
+    // A path maps to the key it is logged under, for any K; a vertex the table lacks, to none.
+    const Path path = parse_path("C R:D:o=floor T:S T:S R:D:o=floor R:D:o=floor L:o=key").value();
+    for (int k = 0; k <= 6; ++k) {
+        const std::optional<PathKey> key = key_of_path(path, kinds, k);
+        ASSERT_TRUE(key.has_value());
+        EXPECT_EQ(*key, make_key(chain, 5, light, k)) << "K = " << k;
+    }
+    EXPECT_FALSE(key_of_path(parse_path("C R:G L:o=key").value(), kinds, 2).has_value());
+}
+
+}  // namespace
+}  // namespace lpe
