@@ -42,6 +42,7 @@ class PathLog:
     keys: list
     width: int = 0
     pixels: list = field(default_factory=list)  # per window pixel: (alpha, [(key, r, g, b)])
+    mantissa_bits: int = 23  # INFO's mantissa_bits: the values' precision (docs/pathlog.md 3.13)
 
 
 def _unzstd(frames):
@@ -167,14 +168,19 @@ def _band_v2(raw, pixels, with_pixels, log):
         def f32(bits):
             return as_float.unpack(struct.pack("<I", bits))[0]
 
+        # A reduced log's normal values have their low 23 - mantissa_bits bits zero; lpe's
+        # reader trusts that (the CRCs catch damage), this one checks it.
+        low = (1 << (23 - log.mantissa_bits)) - 1
         e = 0
         for count, alpha in zip(counts, alphas):
             entries_of_pixel, key = [], 0
             for _ in range(count):
                 key += gaps[e]
                 r = rgb[e]
-                entries_of_pixel.append((key, f32(r), f32(rgb[entries + e] ^ r),
-                                         f32(rgb[2 * entries + e] ^ r)))
+                g, b = rgb[entries + e] ^ r, rgb[2 * entries + e] ^ r
+                if low and any(w & low and w & 0x7F800000 for w in (r, g, b)):
+                    raise LogError(f"a value has more than {log.mantissa_bits} mantissa bits")
+                entries_of_pixel.append((key, f32(r), f32(g), f32(b)))
                 key += 1
                 e += 1
             log.pixels.append((alpha, entries_of_pixel))
@@ -199,7 +205,9 @@ def read(path, with_pixels=True):
     kinds = [s.decode() for s in _strings(sections[1][2])]
     keys = [decode_key(b) for b in _strings(sections[2][2])]
     x0, y0, x1, y1 = map(int, info["window"].split(","))
-    log = PathLog(info, kinds, keys, x1 - x0)
+    log = PathLog(info, kinds, keys, x1 - x0, mantissa_bits=int(info.get("mantissa_bits", "23")))
+    if not 1 <= log.mantissa_bits <= 23:
+        raise LogError(f"mantissa_bits {log.mantissa_bits} is not from 1 to 23")
     total = 0
     next_row = y0
     band = _band_v1 if version == 1 else _band_v2
@@ -227,9 +235,9 @@ def _check_against_lpe_comp(comp, paths):
                                          text=True, check=True).stdout)
         counts = sorted(len(entries) for _, entries in log.pixels)
         p95 = counts[min(len(counts) - 1, len(counts) * 95 // 100)]
-        if (len(log.keys), sum(counts), p95, counts[-1], log.kinds) != (
+        if (len(log.keys), sum(counts), p95, counts[-1], log.kinds, log.mantissa_bits) != (
                 info["keys"], info["entries"], info["entries_per_pixel"]["p95"],
-                info["entries_per_pixel"]["max"], info["kinds"]):
+                info["entries_per_pixel"]["max"], info["kinds"], info["mantissa_bits"]):
             disagree.append(path)
     return disagree
 
