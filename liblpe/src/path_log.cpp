@@ -1,6 +1,7 @@
 // Building path logs from render tiles, and merging logs (path_log_eval.cpp evaluates them).
 #include "lpe/path_log.h"
 
+#include "parallel_ranges.h"
 #include "path_log_bands.h"
 
 #include "lpe/check.h"
@@ -131,12 +132,12 @@ PathKeyCache::Prefix PathKeyCache::extend(Prefix prefix, KindId kind) {
 std::uint32_t PathKeyCache::key_of(Prefix prefix, KindId emitter) {
     std::uint32_t id = m_key_of.find(pair_key(prefix, emitter));
     if (id == IdMap::kAbsent) {
-        id = std::uint32_t(m_keys.size());
-        Key key;
-        key.bytes = m_prefix_bytes[prefix];
-        key.bytes += char(emitter & 0xFF);
-        key.bytes += char((emitter >> 8) & 0xFF);
-        m_keys.push_back(std::move(key));
+        id = std::uint32_t(m_key_bytes.size());
+        std::string bytes = m_prefix_bytes[prefix];
+        bytes += char(emitter & 0xFF);
+        bytes += char((emitter >> 8) & 0xFF);
+        m_key_bytes.push_back(std::move(bytes));
+        m_key_slots.emplace_back();
         m_key_of.insert(pair_key(prefix, emitter), id);
     }
     return id;
@@ -144,7 +145,15 @@ std::uint32_t PathKeyCache::key_of(Prefix prefix, KindId emitter) {
 
 void PathKeyCache::begin(PathLogTile& tile) {
     m_tile = &tile;
-    ++m_tile_serial;  // every key's tile-local id and pixel slot are now stale
+    tile.cache = this;
+    tile.entries.reserve(m_previous_entries + m_previous_entries / 8);
+    tile.keys.reserve(m_previous_keys + m_previous_keys / 8);
+    // A stamp per pixel of the tile, and one to spare; restart them all before they wrap.
+    if (std::uint64_t(m_pixel_stamp) + tile.pixel_count() + 2 > ~std::uint32_t(0)) {
+        std::fill(m_key_slots.begin(), m_key_slots.end(), KeySlot{});
+        m_pixel_stamp = 0;
+    }
+    m_tile_first_stamp = ++m_pixel_stamp;  // pixel 0's; every key's slot is now stale
     m_current_pixel = 0;
 }
 
@@ -155,6 +164,7 @@ void PathKeyCache::start_pixel(std::size_t pixel) {
         m_tile->pixel_begin[p] = m_tile->entries.size();
     }
     m_current_pixel = pixel;
+    ++m_pixel_stamp;
 }
 
 void PathKeyCache::add(
@@ -172,20 +182,18 @@ void PathKeyCache::add(
         id = key_of(scatter == kNoKind ? prefix : extend(prefix, scatter), emitter);
         m_contribution.insert(whole, id);
     }
-    Key& key = m_keys[id];
-    if (key.tile != m_tile_serial) {
-        key.tile = m_tile_serial;
-        key.local = std::uint32_t(tile.keys.size());
-        key.pixel = 0;
-        tile.keys.push_back(key.bytes);
-    }
-    if (key.pixel != pixel + 1) {
-        key.pixel = std::uint32_t(pixel + 1);
-        key.slot = std::uint32_t(tile.entries.size() - tile.pixel_begin[pixel]);
-        tile.entries.emplace_back(key.local, value);
+    KeySlot& slot = m_key_slots[id];
+    if (slot.pixel != m_pixel_stamp) {
+        if (slot.pixel < m_tile_first_stamp) {
+            tile.keys.push_back(id);  // the key's first entry in this tile
+        }
+        LPE_CHECK(tile.entries.size() < ~std::uint32_t(0));
+        slot.pixel = m_pixel_stamp;
+        slot.entry = std::uint32_t(tile.entries.size());
+        tile.entries.emplace_back(id, value);
         return;
     }
-    LogValue& sum = tile.entries[tile.pixel_begin[pixel] + key.slot].second;
+    LogValue& sum = tile.entries[slot.entry].second;
     sum.r += value.r, sum.g += value.g, sum.b += value.b;
 }
 
@@ -200,39 +208,58 @@ void PathKeyCache::add(
 
 void PathKeyCache::finish() {
     start_pixel(m_tile->pixel_count());
+    m_previous_entries = m_tile->entries.size();
+    m_previous_keys = m_tile->keys.size();
     m_tile = nullptr;
 }
 
-PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
+PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, int nthreads) {
     PathLog log;
     log.info = std::move(info);
     const std::size_t width = std::size_t(log.info.window_width());
     const std::size_t pixels = log.info.window_pixels();
-    // Map each tile's local ids to global ids, in tile order. The map's keys are views of the
-    // tiles' strings (which outlive it), so that no key is copied.
+    // Log ids by first appearance: tiles in order, each tile's keys in the order it first saw
+    // them. Each cache's ids map to log ids through an array; only a key a cache has not
+    // mapped yet is hashed (by its bytes, which the caches own), to find it if another cache
+    // has it already.
+    constexpr std::uint32_t kUnmapped = ~std::uint32_t(0);
+    std::vector<const PathKeyCache*> caches;
+    std::vector<std::vector<std::uint32_t>> to_log;  // per cache, per cache id
+    std::vector<std::size_t> tile_cache(tiles.size(), 0);
     std::unordered_map<std::string_view, std::uint32_t> ids;
     std::vector<std::string_view> encoded;
-    std::vector<std::vector<std::uint32_t>> global(tiles.size());
     for (std::size_t t = 0; t < tiles.size(); ++t) {
-        global[t].reserve(tiles[t].keys.size());
-        for (const std::string& key : tiles[t].keys) {
-            auto [it, inserted] = ids.try_emplace(key, std::uint32_t(encoded.size()));
-            if (inserted) {
-                encoded.push_back(key);
+        const PathLogTile& tile = tiles[t];
+        if (tile.cache == nullptr) {
+            LPE_CHECK(tile.entries.empty());
+            continue;
+        }
+        const auto known = std::find(caches.begin(), caches.end(), tile.cache);
+        tile_cache[t] = std::size_t(known - caches.begin());
+        if (known == caches.end()) {
+            caches.push_back(tile.cache);
+            to_log.emplace_back(tile.cache->key_count(), kUnmapped);
+        }
+        std::vector<std::uint32_t>& map = to_log[tile_cache[t]];
+        for (const std::uint32_t key : tile.keys) {
+            if (map[key] == kUnmapped) {
+                const std::string_view bytes = tile.cache->key_bytes(key);
+                auto [it, inserted] = ids.try_emplace(bytes, std::uint32_t(encoded.size()));
+                if (inserted) {
+                    encoded.push_back(bytes);
+                }
+                map[key] = it->second;
             }
-            global[t].push_back(it->second);
         }
     }
-    log.keys.reserve(encoded.size());
-    for (std::string_view key : encoded) {
-        PathKey decoded;
-        decode_key(key, decoded);
-        log.keys.push_back(std::move(decoded));
+    log.keys.resize(encoded.size());
+    for (std::size_t k = 0; k < encoded.size(); ++k) {
+        decode_key(encoded[k], log.keys[k]);
     }
-    // Scatter tile pixels into window order: (tile, pixel in tile) of each window pixel.
+    // Where each window pixel is: (tile, pixel in tile); and the log's offsets from the counts.
     std::vector<std::pair<std::size_t, std::size_t>> by_pixel(pixels, {tiles.size(), 0});
-    std::size_t entries = 0;
     log.alpha.assign(pixels, 0.0f);
+    log.offsets.assign(pixels + 1, 0);
     for (std::size_t t = 0; t < tiles.size(); ++t) {
         const PathLogTile& tile = tiles[t];
         for (int y = tile.y0; y < tile.y1; ++y) {
@@ -243,34 +270,43 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles) {
                     std::size_t(y - log.info.y0) * width + std::size_t(x - log.info.x0);
                 by_pixel[p] = {t, local};
                 log.alpha[p] = tile.alpha[local];
+                log.offsets[p + 1] = tile.pixel_begin[local + 1] - tile.pixel_begin[local];
             }
         }
-        entries += tile.entries.size();
     }
-    log.offsets.assign(pixels + 1, 0);
-    log.entry_keys.reserve(entries);
-    log.entry_values.reserve(entries);
-    std::vector<std::pair<std::uint32_t, LogValue>> pixel;
     for (std::size_t p = 0; p < pixels; ++p) {
-        log.offsets[p] = log.entry_keys.size();
-        const auto [t, local] = by_pixel[p];
-        if (t == tiles.size()) {
-            continue;
-        }
-        // A pixel's entries in increasing global key id (a tile holds each key once per pixel).
-        const PathLogTile& tile = tiles[t];
-        pixel.clear();
-        for (std::size_t e = tile.pixel_begin[local]; e < tile.pixel_begin[local + 1]; ++e) {
-            pixel.emplace_back(global[t][tile.entries[e].first], tile.entries[e].second);
-        }
-        std::sort(pixel.begin(), pixel.end(),
-                  [](const auto& a, const auto& b) { return a.first < b.first; });
-        for (const auto& [key, value] : pixel) {
-            log.entry_keys.push_back(key);
-            log.entry_values.push_back(value);
-        }
+        log.offsets[p + 1] += log.offsets[p];
     }
-    log.offsets[pixels] = log.entry_keys.size();
+    log.entry_keys.resize(log.offsets[pixels]);
+    log.entry_values.resize(log.offsets[pixels]);
+    // Each pixel's entries in increasing log id (a tile holds each key once per pixel), rows in
+    // parallel: every pixel has its own slice, so the result does not depend on the threads.
+    parallel_ranges(
+        std::size_t(log.info.window_height()), 1, nthreads,
+        [&](std::size_t row_begin, std::size_t row_end) {
+            std::vector<std::pair<std::uint32_t, LogValue>> pixel;
+            for (std::size_t p = row_begin * width; p < row_end * width; ++p) {
+                const auto [t, local] = by_pixel[p];
+                if (t == tiles.size()) {
+                    continue;
+                }
+                const PathLogTile& tile = tiles[t];
+                const std::vector<std::uint32_t>& map = to_log[tile_cache[t]];
+                pixel.clear();
+                for (std::size_t e = tile.pixel_begin[local]; e < tile.pixel_begin[local + 1];
+                     ++e) {
+                    pixel.emplace_back(map[tile.entries[e].first], tile.entries[e].second);
+                }
+                std::sort(pixel.begin(), pixel.end(),
+                          [](const auto& a, const auto& b) { return a.first < b.first; });
+                std::uint64_t out = log.offsets[p];
+                for (const auto& [key, value] : pixel) {
+                    log.entry_keys[out] = key;
+                    log.entry_values[out] = value;
+                    ++out;
+                }
+            }
+        });
     return log;
 }
 

@@ -207,7 +207,7 @@ Expected<RenderedFrame> render(const Scene& scene,
         info.scene = settings.scene_name;
         info.camera = events.camera();
         info.kinds = events.kinds();
-        frame.log = assemble_log(std::move(info), log_tiles);
+        frame.log = assemble_log(std::move(info), log_tiles, settings.threads);
         frame.has_log = true;
     }
     frame.invalid = invalid.load();

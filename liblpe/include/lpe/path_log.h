@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -55,9 +56,11 @@ struct PathLog {
     std::vector<float> alpha;            ///< per pixel: sum of camera-ray coverage
 };
 
-/// One tile of a render's log: per pixel, contributions summed by key, the keys numbered in the
-/// order the tile first saw them. Filled through a PathKeyCache; assemble_log() maps the keys
-/// to the log's table.
+class PathKeyCache;
+
+/// One tile of a render's log: per pixel, contributions summed by key. Filled through a
+/// PathKeyCache, whose key ids it holds (so the cache must outlive the tile's assembly);
+/// assemble_log() maps them to the log's table.
 struct PathLogTile {
     PathLogTile(int x0, int y0, int x1, int y1);
 
@@ -66,8 +69,9 @@ struct PathLogTile {
     std::size_t pixel_count() const { return pixel_begin.size() - 1; }
 
     int x0, y0, x1, y1;
-    std::vector<std::string> keys;  ///< encoded, tile-local ids in first-seen order
-    /// (local key id, sum) per pixel, pixels in row order, keys in first-seen order per pixel.
+    const PathKeyCache* cache = nullptr;  ///< the cache that filled the tile; its ids are used
+    std::vector<std::uint32_t> keys;      ///< the cache's ids of the tile's keys, first seen first
+    /// (cache key id, sum) per pixel, pixels in row order, keys in first-seen order per pixel.
     std::vector<std::pair<std::uint32_t, LogValue>> entries;
     std::vector<std::size_t> pixel_begin;
     std::vector<float> alpha;
@@ -76,8 +80,10 @@ struct PathLogTile {
 /// Records contributions into path log tiles. The renderer follows each path's key as the path
 /// grows (extend() per scattering vertex), so that a contribution costs one lookup of
 /// (prefix, lobe, emitter) and no key is encoded or hashed per contribution. What the cache
-/// learns of keys it keeps from tile to tile; a tile's contents do not depend on what the cache
-/// saw before. One per thread, filling one tile at a time.
+/// learns of keys it keeps from tile to tile, and tiles name keys by the cache's ids, so that
+/// assembling a log hashes each key once per cache rather than once per tile; which keys a
+/// tile holds, in which order and with which sums, does not depend on what the cache saw
+/// before. One per thread, filling one tile at a time.
 class PathKeyCache {
 public:
     /// What the cache has interned of a path's scattering vertices: the part of a key before
@@ -105,6 +111,10 @@ public:
     /// Ends the tile after its last contribution: closes the last pixels' ranges.
     void finish();
 
+    /// The keys the cache has numbered, and the encoding (encode_key()) of key `id`.
+    std::size_t key_count() const { return m_key_bytes.size(); }
+    std::string_view key_bytes(std::uint32_t id) const { return m_key_bytes[id]; }
+
 private:
     // An open-addressing map from 64-bit keys to ids: the lookups made per contribution and per
     // vertex, without allocating per entry or hashing strings.
@@ -126,13 +136,12 @@ private:
         std::size_t m_size = 0;
     };
 
-    // What the cache knows of one key, and where it sits in the current tile and pixel.
-    struct Key {
-        std::string bytes;        ///< the encoded key
-        std::uint32_t tile = 0;   ///< serial of the tile `local` belongs to
-        std::uint32_t local = 0;  ///< the tile-local id
-        std::uint32_t pixel = 0;  ///< 1 + the pixel `slot` belongs to
-        std::uint32_t slot = 0;   ///< index among that pixel's entries
+    // Where a key sits in the tile being filled: the stamp of the pixel it last had an entry
+    // in, and that entry's index in the tile. Eight bytes per key, apart from the key's bytes,
+    // because add() touches one of these per contribution.
+    struct KeySlot {
+        std::uint32_t pixel = 0;  ///< a stamp of m_pixel_stamp's; 0: none yet
+        std::uint32_t entry = 0;
     };
 
     Prefix intern(PathKey&& prefix);
@@ -144,19 +153,27 @@ private:
     std::vector<PathKey> m_prefixes;
     std::vector<std::string> m_prefix_bytes;
     std::unordered_map<std::string, Prefix> m_prefix_ids;
-    std::vector<Key> m_keys;
-    IdMap m_next;          ///< (prefix, kind) -> prefix
-    IdMap m_key_of;        ///< (prefix, emitter) -> key
-    IdMap m_contribution;  ///< (prefix, scatter, emitter) -> key
+    std::vector<std::string> m_key_bytes;  ///< per key id, the encoded key
+    std::vector<KeySlot> m_key_slots;      ///< per key id
+    IdMap m_next;                          ///< (prefix, kind) -> prefix
+    IdMap m_key_of;                        ///< (prefix, emitter) -> key
+    IdMap m_contribution;                  ///< (prefix, scatter, emitter) -> key
     PathLogTile* m_tile = nullptr;
-    std::uint32_t m_tile_serial = 0;
     std::size_t m_current_pixel = 0;
+    // Each pixel a tile starts gets a new stamp, never reused (until they wrap, when every slot
+    // is cleared): a key whose slot has a stamp below the tile's first has no entry in the tile.
+    std::uint32_t m_pixel_stamp = 0;
+    std::uint32_t m_tile_first_stamp = 0;
+    // The previous tile's sizes, reserved for the next one so that its arrays grow once.
+    std::size_t m_previous_entries = 0;
+    std::size_t m_previous_keys = 0;
     std::string m_scratch;
 };
 
 /// Builds the log from tiles given in a fixed order (key ids by first appearance in that
-/// order, so the log is the same for any thread count).
-PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles);
+/// order, so the log is the same for any thread count), on up to `nthreads` threads (0: all
+/// cores; the log does not depend on it). The caches that filled the tiles must still exist.
+PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, int nthreads = 0);
 
 /// Writes the log in format version 2 (temporary file, then rename), compressing its bands on
 /// up to `nthreads` threads (0: all cores); the bytes are the same for any thread count. A pixel

@@ -10,5 +10,6 @@ lpe_add_gtest(differential_test SOURCES differential_test.cpp LIBS ${LPE_UNIT_LI
 lpe_add_gtest(match_table_test SOURCES match_table_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(path_key_test SOURCES path_key_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(path_log_tile_test SOURCES path_log_tile_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
+lpe_add_gtest(path_log_assemble_test SOURCES path_log_assemble_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(method_limits_test SOURCES method_limits_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)
 lpe_add_gtest(log_precision_test SOURCES log_precision_test.cpp LIBS ${LPE_UNIT_LIBS} LABELS unit)

@@ -85,9 +85,15 @@ void expect_tile(const PathLogTile& tile, const std::vector<Contribution>& contr
             found->second += c.value;
         }
     }
+    // The tile names keys by the cache's ids; its key list gives them first-seen numbers.
+    ASSERT_NE(tile.cache, nullptr);
     ASSERT_EQ(tile.keys.size(), ids.size()) << "k " << k;
-    for (const auto& [key, id] : ids) {
-        EXPECT_EQ(tile.keys[id], key) << "k " << k << ", key " << id;
+    std::map<std::uint32_t, std::uint32_t> first_seen;  // cache id -> expected id
+    for (std::uint32_t i = 0; i < tile.keys.size(); ++i) {
+        const std::string key(tile.cache->key_bytes(tile.keys[i]));
+        ASSERT_EQ(ids.count(key), 1u) << "k " << k << ", key " << i;
+        EXPECT_EQ(ids.at(key), i) << "k " << k << ", key " << i;
+        EXPECT_TRUE(first_seen.emplace(tile.keys[i], i).second) << "a key listed twice";
     }
     ASSERT_EQ(tile.pixel_count(), expected.size());
     for (std::size_t p = 0; p < expected.size(); ++p) {
@@ -95,7 +101,8 @@ void expect_tile(const PathLogTile& tile, const std::vector<Contribution>& contr
             << "k " << k << ", pixel " << p;
         for (std::size_t e = 0; e < expected[p].size(); ++e) {
             const auto& [id, sum] = tile.entries[tile.pixel_begin[p] + e];
-            EXPECT_EQ(id, expected[p][e].first);
+            ASSERT_EQ(first_seen.count(id), 1u) << "an entry's key is not in the tile's list";
+            EXPECT_EQ(first_seen.at(id), expected[p][e].first);
             EXPECT_EQ(sum.r, expected[p][e].second);
             EXPECT_EQ(sum.g, 2 * expected[p][e].second);
         }
@@ -144,7 +151,10 @@ TEST(PathLogTileTest, SignaturesAddedWholeMatchPrefixesFollowedAlongThePath) {
     }
     whole_cache.finish();
     stepped_cache.finish();
-    EXPECT_EQ(whole.keys, stepped.keys);
+    ASSERT_EQ(whole.keys.size(), stepped.keys.size());
+    for (std::size_t i = 0; i < whole.keys.size(); ++i) {
+        EXPECT_EQ(whole_cache.key_bytes(whole.keys[i]), stepped_cache.key_bytes(stepped.keys[i]));
+    }
     EXPECT_EQ(whole.entries.size(), s.size() + 1);
     EXPECT_EQ(whole.pixel_begin, (std::vector<std::size_t>{0, s.size() + 1}));
 }
