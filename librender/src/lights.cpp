@@ -198,8 +198,11 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
         if (cos_light == 0) {
             return false;
         }
+        // The uvs only matter to an emissive texture: without one, emitted() ignores them (and
+        // their index and uv loads were cache misses at every light sample).
         float u = 0, v = 0;
-        if (!mesh.uvs.empty()) {
+        if (!mesh.uvs.empty()
+            && m_scene.materials[std::size_t(mesh.material)].emissive_texture >= 0) {
             const std::uint32_t i0 = mesh.indices[3 * triangle],
                                 i1 = mesh.indices[3 * triangle + 1],
                                 i2 = mesh.indices[3 * triangle + 2];
