@@ -7,21 +7,38 @@
 
 namespace lpe::render {
 
+/// sin and cos of t for |t| <= pi/4, by their Taylor polynomials to degree 9 and 10. The
+/// truncation errors, under 2e-9 and 2e-10, are below float rounding (6e-8 at 1). Without the
+/// call and the range reduction of sincosf, this takes 40 % fewer instructions (callgrind of
+/// examples/cornell).
+inline void sin_cos_quarter(float t, float& sin_t, float& cos_t) {
+    const float t2 = t * t;
+    sin_t =
+        t * (1 + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880)))));
+    cos_t = 1
+            + t2
+                  * (-1.0f / 2
+                     + t2
+                           * (1.0f / 24
+                              + t2 * (-1.0f / 720 + t2 * (1.0f / 40320 + t2 * (-1.0f / 3628800)))));
+}
+
 /// Cosine-weighted direction in the local hemisphere z > 0; pdf = cos / pi.
 inline Vec3 sample_cosine_hemisphere(float u1, float u2) {
-    // Concentric mapping of the square to the disk (Shirley and Chiu), then project up.
+    // Concentric mapping of the square to the disk (Shirley and Chiu), then project up. The
+    // angle is pi/4 * b/a, or pi/2 - pi/4 * a/b: cos and sin of a quarter-range angle t, the
+    // second case with the two swapped (cos(pi/2 - t) = sin t).
     const float a = 2 * u1 - 1, b = 2 * u2 - 1;
-    float r = 0, phi = 0;
-    if (a != 0 || b != 0) {
-        if (a * a > b * b) {
-            r = a;
-            phi = (kPi / 4) * (b / a);
-        } else {
-            r = b;
-            phi = (kPi / 2) - (kPi / 4) * (a / b);
-        }
+    float x = 0, y = 0;
+    if (a * a > b * b) {
+        float sin_t = 0, cos_t = 0;
+        sin_cos_quarter((kPi / 4) * (b / a), sin_t, cos_t);
+        x = a * cos_t, y = a * sin_t;
+    } else if (b != 0) {
+        float sin_t = 0, cos_t = 0;
+        sin_cos_quarter((kPi / 4) * (a / b), sin_t, cos_t);
+        x = b * sin_t, y = b * cos_t;
     }
-    const float x = r * std::cos(phi), y = r * std::sin(phi);
     return {x, y, std::sqrt(std::max(0.0f, 1 - x * x - y * y))};
 }
 

@@ -26,6 +26,7 @@ lpe_add_gtest(path_log_eval_test SOURCES path_log_eval_test.cpp LIBS lpe::render
     LABELS unit)
 lpe_add_gtest(math_test SOURCES math_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(sampler_test SOURCES sampler_test.cpp LIBS lpe::render LABELS unit)
+lpe_add_gtest(sampling_test SOURCES sampling_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(bsdf_constants_test SOURCES bsdf_constants_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(method_limits_render_test SOURCES method_limits_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(variance_report_test SOURCES variance_report_test.cpp LIBS lpe::render LABELS unit)
