@@ -234,7 +234,9 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
       m_eta(entering ? k.eta_entering : k.eta_leaving),
       m_alpha(material.roughness * material.roughness),
       m_sheen_normalisation(1.0f),
-      m_delta(k.delta) {
+      m_delta(k.delta),
+      m_lobes(k.present_lobes),
+      m_lobe_count(k.present_count) {
     // Built at every hit: the cost is kept to what the weights of the lobes present need. The
     // arithmetic of each weight is the same, operation for operation, with or without the
     // constants, so that the two constructors give the same bits.
@@ -312,7 +314,8 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
 bool SurfaceBsdf::choose_lobe(float u, LobeKind& lobe) const {
     float running = 0;
     int last = -1;
-    for (int k = 0; k < kLobeCount; ++k) {
+    for (int j = 0; j < m_lobe_count; ++j) {
+        const int k = m_lobes[std::size_t(j)];
         if (m_probability[k] <= 0) {
             continue;
         }

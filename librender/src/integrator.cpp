@@ -184,8 +184,8 @@ void estimate_direct(const RenderContext& c,
     // Which side of the surface the light is on, by the geometry the shadow ray sees.
     const float light_side = dot(ls.wi, ng);
     bool visible_known = false, visible = false;
-    for (int k = 0; k < kLobeCount; ++k) {
-        const auto lobe = LobeKind(k);
+    for (int j = 0; j < bsdf.lobe_count(); ++j) {
+        const LobeKind lobe = bsdf.lobe(j);
         if (bsdf.lobe_probability(lobe) <= 0 || bsdf.is_delta(lobe)) {
             continue;
         }

@@ -126,6 +126,10 @@ public:
     bool is_delta(LobeKind lobe) const { return m_delta[int(lobe)]; }
     /// Chooses a lobe from u; false when the surface reflects nothing.
     bool choose_lobe(float u, LobeKind& lobe) const;
+    /// The lobes the material can scatter by, in LobeKind order: every other lobe has
+    /// probability 0, so loops over lobes need only visit these.
+    int lobe_count() const { return m_lobe_count; }
+    LobeKind lobe(int j) const { return LobeKind(m_lobes[std::size_t(j)]); }
 
     /// f of one lobe (no cosine); 0 for delta lobes.
     Rgb eval(LobeKind lobe, Vec3 wi) const;
@@ -156,6 +160,8 @@ private:
     float m_sheen_normalisation;
     std::array<float, kLobeCount> m_probability{};
     std::array<bool, kLobeCount> m_delta{};
+    std::array<std::uint8_t, kLobeCount> m_lobes{};
+    int m_lobe_count = 0;
 };
 
 }  // namespace lpe::render
