@@ -21,7 +21,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -58,14 +57,8 @@ Imf::Header make_header(const RenderedFrame& frame,
     // Rec.709 primaries, D65 white: what the renderer's RGB means.
     Imf::addChromaticities(header, Imf::Chromaticities({0.64f, 0.33f}, {0.30f, 0.60f},
                                                        {0.15f, 0.06f}, {0.3127f, 0.3290f}));
-    // The local time as EXR's capDate wants it, "YYYY:MM:DD hh:mm:ss".
-    const std::time_t now = std::time(nullptr);
-    std::tm local{};
-    char date[32] = "";
-    if (localtime_r(&now, &local) != nullptr) {
-        std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local);
-    }
-    Imf::addCapDate(header, date);
+    // No capDate: the same render must give the same bytes (the project's determinism rule),
+    // and the date a file was written is on the file already.
     header.insert("lpe:samples", Imf::IntAttribute(frame.samples));
     header.insert("lpe:partial", Imf::IntAttribute(frame.partial ? 1 : 0));
     header.insert("lpe:invalid_contributions",

@@ -1,6 +1,7 @@
 // Unit tests of the EXR writer, read back with OpenImageIO as the compositor and other readers
 // would: channel names, data window inside the full frame, pixel type, header attributes, the
-// means it stores, the half clamp and the unrendered pixels of a partial frame.
+// means it stores, the half clamp, the unrendered pixels of a partial frame, and that the same
+// frame always gives the same bytes.
 #include "render/exr_output.h"
 
 #include <OpenImageIO/imageio.h>
@@ -8,8 +9,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace lpe::render {
@@ -130,13 +135,27 @@ TEST_F(ExrOutputTest, CarriesTheSettingsAndExpressionsInTheHeader) {
     EXPECT_EQ(r.spec.get_string_attribute("lpe:aov:dd"), "C<RD>L");
     EXPECT_EQ(r.spec.get_string_attribute("lpe:integrator"), "mis");
     EXPECT_EQ(r.spec.get_string_attribute("Software"), "lpe-render test");
-    EXPECT_EQ(r.spec.get_string_attribute("DateTime").size(), 19u);
+    // No capture date: it would make every file different (see SameFrameSameBytes).
+    EXPECT_EQ(r.spec.find_attribute("DateTime"), nullptr);
     const OIIO::ParamValue* chromaticities = r.spec.find_attribute("chromaticities");
     ASSERT_NE(chromaticities, nullptr);
     ASSERT_EQ(chromaticities->type(), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8));
     const float* c = static_cast<const float*>(chromaticities->data());
     const std::vector<float> rec709 = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
     EXPECT_EQ(std::vector<float>(c, c + 8), rec709);
+}
+
+TEST_F(ExrOutputTest, SameFrameSameBytes) {
+    // Deterministic output: written twice, a second apart, the files are identical.
+    auto bytes = [&] {
+        EXPECT_TRUE(write_exr(small_frame(), path_.string(), {}).empty());
+        std::ifstream in(path_, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string first = bytes();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    EXPECT_FALSE(first.empty());
+    EXPECT_EQ(bytes(), first);
 }
 
 TEST_F(ExrOutputTest, HalfChannelsClampToTheLargestHalf) {
