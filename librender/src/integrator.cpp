@@ -44,6 +44,17 @@ namespace {
 // they still carried most of their light.
 constexpr int kRouletteFromVertex = 5;
 
+// The camera sample and the dimensions of the first two scattering vertices (light choice,
+// light point, lobe choice and direction at each) are Sobol points; deeper vertices take
+// independent numbers. Sobol dimensions cost about ten times as much as PCG32 numbers, and
+// deep vertices gain little from stratification: on the peers' Cornell box (bench/peers,
+// 128x128, mis, depth 8, seed sweeps), rel. RMSE x sqrt(spp) at 16 / 128 / 512 spp was 0.514 /
+// 0.440 / 0.415 with every dimension Sobol, 0.515 / 0.446 / 0.419 with two vertices, 0.518 /
+// 0.448 / 0.422 with one, 0.650 / 0.656 with the camera sample alone; and render() took 5.7 %
+// (two vertices) and 7.8 % (one) fewer instructions on examples/cornell. Two vertices keep the
+// one-bounce indirect light stratified for nearly all of the saving.
+constexpr int kSobolVertices = 2;
+
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 float power_heuristic(float a, float b) {
@@ -381,6 +392,9 @@ void trace_sample(const RenderContext& c,
         path.throughput *= s.weight / p_lobe;
         recorder.scatter(path, c.events->scatter(hit.mesh, lobe));
         path.scattering_vertices += 1;
+        if (path.scattering_vertices == kSobolVertices) {
+            sampler.continue_independent();
+        }
         path.previous_delta = bsdf.is_delta(lobe);
         path.previous_pdf = p_lobe * s.pdf;
         path.previous_point = sp.p;

@@ -10,6 +10,8 @@
 //   Every 2D dimension is then a (0, m, 2)-net over any 2^m consecutive aligned samples, so
 //   strata are filled evenly and error falls faster than with independent numbers, while the
 //   scrambling keeps the estimate unbiased and the pixels' errors uncorrelated.
+//   Only the first vertices' dimensions are drawn so (the integrator says when to stop, with
+//   continue_independent()): after them, the numbers come from the sample's PCG32 stream.
 // - independent: PCG32 numbers, one stream per (seed, pixel, sample index).
 // Both depend only on (seed, pixel, sample index), never on threads, tiles or the sample range
 // rendered, so --samples A:B splits add up to the single render.
@@ -133,6 +135,11 @@ public:
                 to_unit(reverse_bits(
                     laine_karras(sobol_dimension_1_reversed(index), seed ^ 0x63d83595u)))};
     }
+
+    /// The dimensions drawn after this call are independent numbers, the first ones of this
+    /// sample's PCG32 stream (those of SamplerKind::Independent), at about a tenth of the cost
+    /// of a scrambled Sobol dimension. The dimensions drawn so far keep their Sobol points.
+    void continue_independent() { m_kind = SamplerKind::Independent; }
 
 private:
     /// The sample index, Owen-scrambled as a base-2 fraction: a permutation of every aligned

@@ -128,6 +128,23 @@ TEST(SamplerTest, IndependentPatternIsPcg32) {
     EXPECT_EQ(sampler.next_1d(), rng.next());
 }
 
+TEST(SamplerTest, ContinuingIndependentlyKeepsTheSobolDimensionsAndThenDrawsPcg32) {
+    Sampler sobol(SamplerKind::Sobol, 5, 17, 3), switched(SamplerKind::Sobol, 5, 17, 3);
+    for (int d = 0; d < 3; ++d) {
+        const Sample2 a = sobol.next_2d(), b = switched.next_2d();
+        EXPECT_EQ(a.u, b.u);
+        EXPECT_EQ(a.v, b.v);
+        EXPECT_EQ(sobol.next_1d(), switched.next_1d());
+    }
+    switched.continue_independent();
+    Rng rng(5, 17, 3);
+    const Sample2 p = switched.next_2d();
+    EXPECT_EQ(p.u, rng.next());
+    EXPECT_EQ(p.v, rng.next());
+    EXPECT_EQ(switched.next_1d(), rng.next());
+    EXPECT_NE(sobol.next_1d(), Rng(5, 17, 3).next());
+}
+
 // Over many pixels, sample 0 of each dimension is uniform (mean 1/2, variance 1/12), and two
 // dimensions of the same sample are uncorrelated: the scrambles are independent per pixel and
 // dimension. Bounds are 5 standard errors of the estimates over kPixels pixels.
