@@ -1,7 +1,6 @@
 // Where a render's energy goes between a set of AOVs, on a log built by hand whose every share
 // is known: overlaps per pair of AOVs, gaps per witness and the heaviest gap keys.
 #include "comp/checks.h"
-
 #include "lpe/path_notation.h"
 
 #include <gtest/gtest.h>
