@@ -16,6 +16,7 @@ add_library(lpe
     src/nfa.cpp
     src/parser.cpp
     src/path_key.cpp
+    src/path_key_cache.cpp
     src/path_log.cpp
     src/path_log_bands.cpp
     src/path_log_eval.cpp

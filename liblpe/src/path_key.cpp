@@ -103,6 +103,7 @@ bool decode_key(std::string_view bytes, PathKey& key) {
     if (!get16(bytes, at, n)) {
         return false;
     }
+    key.prefix.reserve(std::min<std::size_t>(n, bytes.size() / 2));  // one allocation per key
     for (std::uint32_t i = 0; i < n; ++i) {
         if (!get16(bytes, at, v)) {
             return false;
@@ -112,6 +113,7 @@ bool decode_key(std::string_view bytes, PathKey& key) {
     if (!get16(bytes, at, n)) {
         return false;
     }
+    key.middle.reserve(std::min<std::size_t>(n, bytes.size() / 2));
     for (std::uint32_t i = 0; i < n; ++i) {
         if (!get16(bytes, at, v)) {
             return false;

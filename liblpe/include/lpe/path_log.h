@@ -6,20 +6,15 @@
 #include "lpe/alphabet.h"
 #include "lpe/diagnostic.h"
 #include "lpe/log_precision.h"
+#include "lpe/log_value.h"
 #include "lpe/path_key.h"
+#include "lpe/path_key_cache.h"
 
 #include <cstdint>
 #include <string>
-#include <string_view>
-#include <unordered_map>
 #include <vector>
 
 namespace lpe {
-
-/// Scene-linear RGB, as the renderer sums it.
-struct LogValue {
-    float r = 0, g = 0, b = 0;
-};
 
 /// What a log describes: the shot, the render settings and the vertex kinds.
 struct PathLogInfo {
@@ -54,120 +49,6 @@ struct PathLog {
     std::vector<std::uint32_t> entry_keys;
     std::vector<LogValue> entry_values;  ///< sums over the samples
     std::vector<float> alpha;            ///< per pixel: sum of camera-ray coverage
-};
-
-class PathKeyCache;
-
-/// One tile of a render's log: per pixel, contributions summed by key. Filled through a
-/// PathKeyCache, whose key ids it holds (so the cache must outlive the tile's assembly);
-/// assemble_log() maps them to the log's table.
-struct PathLogTile {
-    PathLogTile(int x0, int y0, int x1, int y1);
-
-    void add_alpha(int x, int y, float coverage);
-    /// Entries of pixel p (row order in the tile) are [pixel_begin[p], pixel_begin[p + 1]).
-    std::size_t pixel_count() const { return pixel_begin.size() - 1; }
-
-    int x0, y0, x1, y1;
-    const PathKeyCache* cache = nullptr;  ///< the cache that filled the tile; its ids are used
-    std::vector<std::uint32_t> keys;      ///< the cache's ids of the tile's keys, first seen first
-    /// (cache key id, sum) per pixel, pixels in row order, keys in first-seen order per pixel.
-    std::vector<std::pair<std::uint32_t, LogValue>> entries;
-    std::vector<std::size_t> pixel_begin;
-    std::vector<float> alpha;
-};
-
-/// Records contributions into path log tiles. The renderer follows each path's key as the path
-/// grows (extend() per scattering vertex), so that a contribution costs one lookup of
-/// (prefix, lobe, emitter) and no key is encoded or hashed per contribution. What the cache
-/// learns of keys it keeps from tile to tile, and tiles name keys by the cache's ids, so that
-/// assembling a log hashes each key once per cache rather than once per tile; which keys a
-/// tile holds, in which order and with which sums, does not depend on what the cache saw
-/// before. One per thread, filling one tile at a time.
-class PathKeyCache {
-public:
-    /// What the cache has interned of a path's scattering vertices: the part of a key before
-    /// its emitter (the first K vertices exactly, then the kinds, length and last vertex of the
-    /// rest). Ids belong to this cache.
-    using Prefix = std::uint32_t;
-    /// The prefix of a path with no scattering vertex yet (the camera alone).
-    static constexpr Prefix kCameraPrefix = 0;
-    /// "No vertex" for add()'s `scatter`: no kind table holds 65536 kinds.
-    static constexpr KindId kNoKind = 0xFFFF;
-
-    /// A cache for keys with prefix length `k` (K; negative is taken as 0).
-    explicit PathKeyCache(int k);
-
-    /// Starts filling `tile`, which must outlive finish(). Contributions of a pixel come
-    /// together, pixels in row order (as the renderer traces them).
-    void begin(PathLogTile& tile);
-    /// The prefix of the path that adds the scattering vertex `kind` to `prefix`.
-    Prefix extend(Prefix prefix, KindId kind);
-    /// Adds a contribution of pixel (x, y) of the tile: the path `prefix`, then `scatter` (the
-    /// lobe of a light sample; kNoKind for none), then `emitter`.
-    void add(int x, int y, Prefix prefix, KindId scatter, KindId emitter, LogValue value);
-    /// The same for the signature C scattering[0..n) emitter.
-    void add(int x, int y, const KindId* scattering, std::size_t n, KindId emitter, LogValue value);
-    /// Ends the tile after its last contribution: closes the last pixels' ranges.
-    void finish();
-
-    /// The keys the cache has numbered, and the encoding (encode_key()) of key `id`.
-    std::size_t key_count() const { return m_key_bytes.size(); }
-    std::string_view key_bytes(std::uint32_t id) const { return m_key_bytes[id]; }
-
-private:
-    // An open-addressing map from 64-bit keys to ids: the lookups made per contribution and per
-    // vertex, without allocating per entry or hashing strings.
-    class IdMap {
-    public:
-        static constexpr std::uint32_t kAbsent = ~std::uint32_t(0);
-        std::uint32_t find(std::uint64_t key) const;
-        void insert(std::uint64_t key, std::uint32_t id);  ///< key must be absent
-
-    private:
-        // A key and its id side by side: a probe touches one cache line, not two (the maps
-        // outgrow the L2 cache, and a lookup per contribution made them a visible cost).
-        struct Slot {
-            std::uint64_t key;  ///< kEmpty where the slot is free
-            std::uint32_t id;
-        };
-        void grow();
-        std::vector<Slot> m_slots;
-        std::size_t m_size = 0;
-    };
-
-    // Where a key sits in the tile being filled: the stamp of the pixel it last had an entry
-    // in, and that entry's index in the tile. Eight bytes per key, apart from the key's bytes,
-    // because add() touches one of these per contribution.
-    struct KeySlot {
-        std::uint32_t pixel = 0;  ///< a stamp of m_pixel_stamp's; 0: none yet
-        std::uint32_t entry = 0;
-    };
-
-    Prefix intern(PathKey&& prefix);
-    std::uint32_t key_of(Prefix prefix, KindId emitter);
-    void start_pixel(std::size_t pixel);
-
-    int m_k;
-    // Interned prefixes: the key with its emitter unset, and its encoding without the emitter.
-    std::vector<PathKey> m_prefixes;
-    std::vector<std::string> m_prefix_bytes;
-    std::unordered_map<std::string, Prefix> m_prefix_ids;
-    std::vector<std::string> m_key_bytes;  ///< per key id, the encoded key
-    std::vector<KeySlot> m_key_slots;      ///< per key id
-    IdMap m_next;                          ///< (prefix, kind) -> prefix
-    IdMap m_key_of;                        ///< (prefix, emitter) -> key
-    IdMap m_contribution;                  ///< (prefix, scatter, emitter) -> key
-    PathLogTile* m_tile = nullptr;
-    std::size_t m_current_pixel = 0;
-    // Each pixel a tile starts gets a new stamp, never reused (until they wrap, when every slot
-    // is cleared): a key whose slot has a stamp below the tile's first has no entry in the tile.
-    std::uint32_t m_pixel_stamp = 0;
-    std::uint32_t m_tile_first_stamp = 0;
-    // The previous tile's sizes, reserved for the next one so that its arrays grow once.
-    std::size_t m_previous_entries = 0;
-    std::size_t m_previous_keys = 0;
-    std::string m_scratch;
 };
 
 /// Builds the log from tiles given in a fixed order (key ids by first appearance in that

@@ -1,0 +1,241 @@
+// Following path keys vertex by vertex and summing a render's contributions into log tiles.
+#include "lpe/path_key_cache.h"
+
+#include "lpe/check.h"
+
+#include <algorithm>
+
+namespace lpe {
+
+namespace {
+
+// A 64-bit hash of a prefix's words (multiply-xor, then a final mix of the high bits down).
+std::uint64_t hash_words(const KindId* words, std::size_t n) {
+    std::uint64_t h = 0x243f6a8885a308d3ull;
+    for (std::size_t i = 0; i < n; ++i) {
+        h = (h ^ words[i]) * 0x9e3779b97f4a7c15ull;
+    }
+    return h ^ (h >> 31);
+}
+
+void put16(std::string& out, KindId word) {
+    out += char(word & 0xFF);
+    out += char((word >> 8) & 0xFF);
+}
+
+}  // namespace
+
+PathLogTile::PathLogTile(int x0_, int y0_, int x1_, int y1_)
+    : x0(x0_),
+      y0(y0_),
+      x1(x1_),
+      y1(y1_),
+      pixel_begin(std::size_t(x1_ - x0_) * std::size_t(y1_ - y0_) + 1, 0),
+      alpha(pixel_begin.size() - 1, 0.0f) {}
+
+void PathLogTile::add_alpha(int x, int y, float coverage) {
+    alpha[std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0)] += coverage;
+}
+
+PathKeyCache::StepTable::StepTable() : m_slots(256, Step{kEmpty, 0, 0, 0}) {}
+
+PathKeyCache::Step& PathKeyCache::StepTable::insert(std::uint64_t key, std::uint32_t value) {
+    if (2 * (m_size + 1) > m_slots.size()) {
+        grow();
+    }
+    const std::size_t mask = m_slots.size() - 1;
+    std::size_t i = home(key, mask);
+    while (m_slots[i].key != kEmpty) {
+        i = (i + 1) & mask;
+    }
+    m_slots[i] = Step{key, value, 0, 0};
+    ++m_size;
+    return m_slots[i];
+}
+
+void PathKeyCache::StepTable::grow() {
+    std::vector<Step> slots(2 * m_slots.size(), Step{kEmpty, 0, 0, 0});
+    std::swap(slots, m_slots);
+    m_size = 0;
+    for (const Step& slot : slots) {
+        if (slot.key != kEmpty) {
+            insert(slot.key, slot.value) = slot;
+        }
+    }
+}
+
+PathKeyCache::PathKeyCache(int k)
+    : m_k(std::max(k, 0)), m_prefix_at{0}, m_prefix_ids(256, {0, kNoPrefix}), m_key_at{0} {
+    intern({0, 0, 0, 0});  // kCameraPrefix: no scattering vertex, no middle, no last vertex
+}
+
+PathKeyCache::Prefix PathKeyCache::intern(const std::vector<KindId>& words) {
+    // Equal prefixes get one id, so that a (prefix, emitter) pair is new exactly when its key
+    // is new to the cache.
+    const std::size_t count = m_prefix_at.size() - 1;
+    if (2 * (count + 1) > m_prefix_ids.size()) {
+        std::vector<std::pair<std::uint32_t, Prefix>> ids(2 * m_prefix_ids.size(), {0, kNoPrefix});
+        const std::size_t mask = ids.size() - 1;
+        for (const auto& slot : m_prefix_ids) {
+            if (slot.second != kNoPrefix) {
+                const std::uint32_t at = m_prefix_at[slot.second];
+                std::size_t i = hash_words(&m_prefix_words[at], m_prefix_at[slot.second + 1] - at);
+                while (ids[i & mask].second != kNoPrefix) {
+                    ++i;
+                }
+                ids[i & mask] = slot;
+            }
+        }
+        m_prefix_ids.swap(ids);
+    }
+    const std::uint64_t hash = hash_words(words.data(), words.size());
+    const auto tag = std::uint32_t(hash >> 32);
+    const std::size_t mask = m_prefix_ids.size() - 1;
+    for (std::size_t i = std::size_t(hash) & mask;; i = (i + 1) & mask) {
+        auto& slot = m_prefix_ids[i];
+        if (slot.second == kNoPrefix) {
+            LPE_CHECK(count < kNoPrefix - 1);  // ids must fit the maps' 64-bit keys
+            slot = {tag, Prefix(count)};
+            m_prefix_words.insert(m_prefix_words.end(), words.begin(), words.end());
+            m_prefix_at.push_back(std::uint32_t(m_prefix_words.size()));
+            LPE_CHECK(m_prefix_at.back() == m_prefix_words.size());
+            return slot.second;
+        }
+        const std::uint32_t at = m_prefix_at[slot.second];
+        if (slot.first == tag && m_prefix_at[slot.second + 1] - at == words.size()
+            && std::equal(words.begin(), words.end(), m_prefix_words.begin() + at)) {
+            return slot.second;
+        }
+    }
+}
+
+PathKeyCache::Prefix PathKeyCache::extend_new(Prefix prefix, KindId kind) {
+    // The key of C v1 .. vn kind from that of C v1 .. vn, as make_key() would build it: exact
+    // up to K + 1 vertices; beyond, the first K, the kinds and length of the middle, the last.
+    // The words are encode_key()'s: p, the p prefix kinds, m, the m middle kinds (sorted), the
+    // middle length, the last kind + 1 (0 for an exact key).
+    const KindId* w = &m_prefix_words[m_prefix_at[prefix]];
+    const std::size_t p = w[0];
+    const KindId* first = w + 1;
+    const std::size_t m = w[1 + p];
+    const KindId* middle = w + 2 + p;
+    const KindId length = w[2 + p + m];
+    const KindId last_plus_one = w[3 + p + m];
+    const auto k = std::size_t(m_k);
+    std::vector<KindId>& out = m_words;
+    out.clear();
+    if (last_plus_one == 0 && p + 1 <= k + 1) {
+        out.push_back(KindId(p + 1));
+        out.insert(out.end(), first, first + p);
+        out.push_back(kind);
+        out.insert(out.end(), {0, 0, 0});
+    } else if (last_plus_one == 0) {
+        // K + 2 vertices: the first K stay, the next is the middle, `kind` the last.
+        out.push_back(KindId(k));
+        out.insert(out.end(), first, first + k);
+        out.insert(out.end(), {1, first[k], 1, KindId(kind + 1)});
+    } else {
+        const auto last = KindId(last_plus_one - 1);
+        const KindId* at = std::lower_bound(middle, middle + m, last);
+        const bool known = at != middle + m && *at == last;
+        LPE_CHECK(length < 0xFFFF);
+        out.push_back(KindId(p));
+        out.insert(out.end(), first, first + p);
+        out.push_back(KindId(known ? m : m + 1));
+        out.insert(out.end(), middle, at);
+        if (!known) {
+            out.push_back(last);
+        }
+        out.insert(out.end(), at, middle + m);
+        out.insert(out.end(), {KindId(length + 1), KindId(kind + 1)});
+    }
+    const Prefix id = intern(out);
+    m_steps.insert(step_key(prefix, kind, false), id);
+    return id;
+}
+
+PathKeyCache::Step& PathKeyCache::key_new(Prefix prefix, KindId emitter) {
+    const auto id = std::uint32_t(key_count());
+    for (std::uint32_t i = m_prefix_at[prefix]; i < m_prefix_at[prefix + 1]; ++i) {
+        put16(m_key_bytes, m_prefix_words[i]);
+    }
+    put16(m_key_bytes, emitter);
+    m_key_at.push_back(std::uint32_t(m_key_bytes.size()));
+    LPE_CHECK(m_key_at.back() == m_key_bytes.size() && id < kNoPrefix);
+    return m_steps.insert(step_key(prefix, emitter, true), id);
+}
+
+void PathKeyCache::begin(PathLogTile& tile) {
+    m_tile = &tile;
+    tile.cache = this;
+    tile.entries.reserve(m_previous_entries + m_previous_entries / 8);
+    tile.keys.reserve(m_previous_keys + m_previous_keys / 8);
+    // A stamp per pixel of the tile, and one to spare; restart them all before they wrap.
+    if (std::uint64_t(m_pixel_stamp) + tile.pixel_count() + 2 > ~std::uint32_t(0)) {
+        for (Step& step : m_steps.slots()) {
+            step.pixel = 0;
+        }
+        m_pixel_stamp = 0;
+    }
+    m_tile_first_stamp = ++m_pixel_stamp;  // pixel 0's; every key's slot is now stale
+    m_current_pixel = 0;
+}
+
+void PathKeyCache::start_pixel(std::size_t pixel) {
+    LPE_CHECK(pixel >= m_current_pixel);
+    // Pixels skipped since the current one (no contributions) get empty ranges.
+    for (std::size_t p = m_current_pixel + 1; p <= pixel; ++p) {
+        m_tile->pixel_begin[p] = m_tile->entries.size();
+    }
+    m_current_pixel = pixel;
+    ++m_pixel_stamp;
+}
+
+void PathKeyCache::add(
+    int x, int y, Prefix prefix, KindId scatter, KindId emitter, LogValue value) {
+    PathLogTile& tile = *m_tile;
+    const std::size_t pixel =
+        std::size_t(y - tile.y0) * std::size_t(tile.x1 - tile.x0) + std::size_t(x - tile.x0);
+    if (pixel != m_current_pixel) {
+        start_pixel(pixel);
+    }
+    // The key is (the prefix extended by the lobe, the emitter): two probes, usually of one
+    // or two cache lines, since a path's steps at a vertex sit together (see StepTable).
+    if (scatter != kNoKind) {
+        prefix = extend(prefix, scatter);
+    }
+    Step* key = m_steps.find(step_key(prefix, emitter, true));
+    if (key == nullptr) {
+        key = &key_new(prefix, emitter);
+    }
+    if (key->pixel != m_pixel_stamp) {
+        if (key->pixel < m_tile_first_stamp) {
+            tile.keys.push_back(key->value);  // the key's first entry in this tile
+        }
+        LPE_CHECK(tile.entries.size() < ~std::uint32_t(0));
+        key->pixel = m_pixel_stamp;
+        key->entry = std::uint32_t(tile.entries.size());
+        tile.entries.emplace_back(key->value, value);
+        return;
+    }
+    LogValue& sum = tile.entries[key->entry].second;
+    sum.r += value.r, sum.g += value.g, sum.b += value.b;
+}
+
+void PathKeyCache::add(
+    int x, int y, const KindId* scattering, std::size_t n, KindId emitter, LogValue value) {
+    Prefix prefix = kCameraPrefix;
+    for (std::size_t i = 0; i < n; ++i) {
+        prefix = extend(prefix, scattering[i]);
+    }
+    add(x, y, prefix, kNoKind, emitter, value);
+}
+
+void PathKeyCache::finish() {
+    start_pixel(m_tile->pixel_count());
+    m_previous_entries = m_tile->entries.size();
+    m_previous_keys = m_tile->keys.size();
+    m_tile = nullptr;
+}
+
+}  // namespace lpe
