@@ -167,6 +167,8 @@ def main():
                     help="the ladder of sample counts")
     ap.add_argument("--ref-spp", type=int, default=16384, help="reference sample count")
     ap.add_argument("--mitsuba-variant", default="llvm_ad_rgb")
+    ap.add_argument("--mitsuba-sampler", default="independent",
+                    help="Mitsuba's sampler: independent (its default), multijitter, ldsampler, ...")
     ap.add_argument("--reuse-refs", action="store_true", help="keep existing reference EXRs")
     ap.add_argument("--analyse-only", action="store_true",
                     help="render nothing: redo the tables and chart from OUT/renders.csv and the "
@@ -238,7 +240,7 @@ def start_renderers(args, out, scene_dir):
         "lpe": Lpe(os.path.abspath(args.lpe), gltf, args),
         "mitsuba": Worker("mitsuba", [py, os.path.join(HERE, "render_mitsuba.py"), scene_dir,
                                       str(args.res), str(args.res), str(args.threads),
-                                      args.mitsuba_variant],
+                                      args.mitsuba_variant, args.mitsuba_sampler],
                           os.path.join(out, "mitsuba.log")),
         # Cycles counts bounces after the first hit: D scattering vertices are D - 1 bounces.
         "cycles": Worker("cycles", [py, os.path.join(HERE, "render_cycles.py"), scene_dir,

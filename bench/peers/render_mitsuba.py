@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A worker that renders the peers Cornell box with Mitsuba 3 for bench/peers/bench.py.
 
-    python render_mitsuba.py SCENE_DIR WIDTH HEIGHT THREADS VARIANT
+    python render_mitsuba.py SCENE_DIR WIDTH HEIGHT THREADS VARIANT [SAMPLER]
 
 Loads the scene once (the PLY meshes that cornell_scene.py writes, with the materials, light and
 camera of its description), then reads one JSON request a line on stdin ({spp, seed, out,
@@ -10,8 +10,9 @@ process, all threads) of `mi.render`, evaluated to the end. So a render's time i
 kernel the LLVM back end compiles for it (Dr.Jit caches them in memory and on disk); bench.py
 fits that fixed cost out. `passes` splits a large reference render to bound its memory.
 
-Mitsuba's path tracer at its defaults otherwise: independent sampler, Russian roulette from
-depth 5, MIS between BSDF and emitter sampling.
+Mitsuba's path tracer at its defaults otherwise: independent sampler (SAMPLER picks another of
+Mitsuba's samplers, e.g. multijitter or ldsampler), Russian roulette from depth 5, MIS between
+BSDF and emitter sampling.
 """
 
 import json
@@ -30,7 +31,7 @@ import drjit as dr  # noqa: E402
 import mitsuba as mi  # noqa: E402
 
 
-def scene_dict(scene_dir, width, height):
+def scene_dict(scene_dir, width, height, sampler="independent"):
     cam = cornell_scene.CAMERA
     d = {
         "type": "scene",
@@ -45,7 +46,9 @@ def scene_dict(scene_dir, width, height):
                                                        up=cam["up"]),
             "film": {"type": "hdrfilm", "width": width, "height": height, "pixel_format": "rgb",
                      "component_format": "float32", "rfilter": {"type": "box"}},
-            "sampler": {"type": "independent", "sample_count": 1},
+            # Stratified samplers want squares (ldsampler: powers of 4); the count is set per
+            # render by mi.render(spp=...), so this only keeps the loader from warning.
+            "sampler": {"type": sampler, "sample_count": 1 if sampler == "independent" else 4},
         },
     }
     for o in cornell_scene.describe():
@@ -66,14 +69,15 @@ def scene_dict(scene_dir, width, height):
 
 def main():
     scene_dir, width, height, threads, variant = sys.argv[1:6]
+    sampler = sys.argv[6] if len(sys.argv) > 6 else "independent"
     mi.set_variant(variant)
     dr.set_thread_count(int(threads))
     w0, c0 = time.perf_counter(), time.process_time()
-    scene = mi.load_dict(scene_dict(scene_dir, int(width), int(height)))
+    scene = mi.load_dict(scene_dict(scene_dir, int(width), int(height), sampler))
     load = {"wall": time.perf_counter() - w0, "cpu": time.process_time() - c0}
     print("@@result " + json.dumps({"renderer": "mitsuba", "load": load,
                                     "version": mi.__version__, "drjit": dr.__version__,
-                                    "variant": mi.variant()}), flush=True)
+                                    "variant": mi.variant(), "sampler": sampler}), flush=True)
     for line in sys.stdin:
         if not line.strip():
             continue
