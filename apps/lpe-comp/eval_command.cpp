@@ -30,7 +30,7 @@ struct EvalArgs {
 double total_luminance(const std::vector<LogValue>& image) {
     double sum = 0;
     for (const LogValue& v : image) {
-        sum += 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
+        sum += luminance(v);
     }
     return sum;
 }

@@ -14,10 +14,6 @@ namespace lpe {
 
 namespace {
 
-double luminance(const LogValue& v) {
-    return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
-}
-
 void add(LogValue& sum, const LogValue& v) {
     sum.r += v.r, sum.g += v.g, sum.b += v.b;
 }

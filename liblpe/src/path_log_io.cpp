@@ -2,16 +2,13 @@
 // read. The bands are compressed, and inflated and decoded, in parallel; each band is its own
 // stream and the results are put together in band order, so the bytes written and the log read
 // do not depend on the thread count.
+#include "parallel_ranges.h"
 #include "path_log_bands.h"
 #include "path_log_sections.h"
 #include "path_log_tables.h"
 
 #include "lpe/output_file.h"
 #include "lpe/path_log.h"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <atomic>
 #include <cerrno>
@@ -33,17 +30,14 @@ constexpr int kBandRows = 16;
 // by more than a percent or two on these payloads, and several times slower.
 constexpr int kZstdLevel = 1;
 
-// Runs body(i) for i in [0, n) on up to `nthreads` threads (0: all cores). body must not throw.
+// Runs body(i) for each band i in [0, n) on up to `nthreads` threads (0: all cores), one band
+// per task: parallel_ranges with a grain of one.
 template <typename Body>
 void parallel_for_each(std::size_t n, int nthreads, const Body& body) {
-    tbb::task_arena arena(nthreads > 0 ? nthreads : tbb::task_arena::automatic);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
-                          [&](const tbb::blocked_range<std::size_t>& range) {
-                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                                  body(i);
-                              }
-                          });
+    parallel_ranges(n, 1, nthreads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i != end; ++i) {
+            body(i);
+        }
     });
 }
 

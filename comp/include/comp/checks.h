@@ -70,9 +70,4 @@ Expected<std::vector<std::size_t>> aovs_empty_in(const std::vector<NamedExpressi
                                                  const VertexKindTable& kinds,
                                                  std::size_t max_states);
 
-/// Rec.709 luminance, the weights the energy fractions use.
-inline double luminance(const LogValue& v) {
-    return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
-}
-
 }  // namespace lpe::comp

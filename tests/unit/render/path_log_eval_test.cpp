@@ -62,10 +62,6 @@ PathLog short_prefix_log() {
     return testing::render_room(s).log;
 }
 
-double luminance(const LogValue& v) {
-    return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
-}
-
 // What evaluate_log promises, written the plain way: one verdict per key, each pixel's entries
 // in order, luminance per row and then the rows in order.
 LogAov reference(const PathLog& log, const CompiledExpression& expression) {
