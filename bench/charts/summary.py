@@ -271,7 +271,7 @@ def throughput_table(row):
                                            f"{float(row['render_cpu_seconds']):.0f} s CPU", ""],
         ["read and validate (`read_path_log`)", f"{read:.2f} s", rate(read)],
         ["compile 20 expressions", f"{1e3 * compile_:.1f} ms", ""],
-        ["evaluate 20 expressions (`evaluate_log` × 20)", f"{evaluate:.2f} s", rate(evaluate)],
+        ["evaluate 20 expressions (one `evaluate_log` pass for all)", f"{evaluate:.2f} s", rate(evaluate)],
         ["**read + compile + evaluate**", f"**{whole:.2f} s**", f"**{rate(whole)}**"],
         ["`lpe-comp eval` process, writing the 20-layer EXR", f"{wall:.2f} s wall, "
                                                              f"{float(row['comp_cpu_seconds']):.2f} s CPU, "
