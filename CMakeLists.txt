@@ -30,6 +30,7 @@ include(DebianDeps)
 include(GNUInstallDirs)
 
 add_subdirectory(liblpe)
+add_subdirectory(libexr)
 add_subdirectory(librender)
 add_subdirectory(comp)
 add_subdirectory(apps)

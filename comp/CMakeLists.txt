@@ -2,7 +2,7 @@
 add_library(lpe_comp src/layers_exr.cpp src/grade.cpp src/checks.cpp src/comp_file.cpp src/recombine.cpp)
 add_library(lpe::comp ALIAS lpe_comp)
 target_include_directories(lpe_comp PUBLIC include PRIVATE src)
-target_link_libraries(lpe_comp PUBLIC lpe::lpe PRIVATE lpe_warnings OpenImageIO::OpenImageIO TBB::tbb tomlplusplus::tomlplusplus)
+target_link_libraries(lpe_comp PUBLIC lpe::lpe PRIVATE lpe_warnings lpe::exr OpenImageIO::OpenImageIO TBB::tbb tomlplusplus::tomlplusplus)
 
 # Colour and pictures: OpenColorIO conversions, PNGs and contact sheets.
 target_sources(lpe_comp PRIVATE src/colour.cpp src/pictures.cpp)

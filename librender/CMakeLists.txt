@@ -32,7 +32,7 @@ add_library(lpe::render ALIAS lpe_render)
 target_include_directories(lpe_render PUBLIC include PRIVATE src)
 target_link_libraries(lpe_render
     PUBLIC lpe::lpe
-    PRIVATE lpe_warnings embree TBB::tbb TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
+    PRIVATE lpe_warnings embree TBB::tbb TinyGLTF::TinyGLTF lpe::exr ${CMAKE_DL_LIBS})
 # The renderer never reads errno: without it, std::sqrt is one instruction instead of a test and
 # a library call for negative arguments. Results are the same bits either way.
 target_compile_options(lpe_render PRIVATE -fno-math-errno)

@@ -10,6 +10,7 @@ add_executable(lpe-comp
     merge_command.cpp
     run_command.cpp
     energy_notes.cpp
+    progress_line.cpp
 )
 target_link_libraries(lpe-comp PRIVATE lpe::lpe lpe::comp lpe_app_common CLI11::CLI11 lpe_warnings)
 install(TARGETS lpe-comp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

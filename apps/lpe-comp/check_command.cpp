@@ -338,7 +338,7 @@ int run_check(CheckArgs args, const GlobalOptions& options) {
     }
     std::optional<PathLog> log;
     if (!args.log.empty()) {
-        Expected<PathLog> read = read_path_log(args.log);
+        Expected<PathLog> read = read_path_log_shown(args.log, options.progress);
         if (!read) {
             print_diagnostics("", "", read.errors());
             return kExitUsage;

@@ -1,6 +1,8 @@
 // The subcommands of lpe-comp: each file registers one with CLI11 and runs it.
 #pragma once
 
+#include "progress_line.h"
+
 #include <CLI/CLI.hpp>
 
 namespace lpe::app {
@@ -9,6 +11,7 @@ namespace lpe::app {
 struct GlobalOptions {
     std::size_t max_states = 0;  ///< 0: the library default
     bool json = false;
+    ProgressMode progress = ProgressMode::automatic;  ///< progress lines of long steps
 };
 
 /// Each add_* registers a subcommand whose callback stores its exit code in `exit_code`.

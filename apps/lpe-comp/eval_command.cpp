@@ -2,6 +2,7 @@
 // each certified exact or reported with the share of its energy that is ambiguous.
 #include "commands.h"
 #include "layer_flags.h"
+#include "progress_line.h"
 #include "report.h"
 
 #include "comp/checks.h"
@@ -58,7 +59,7 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
             }
         }
     }
-    Expected<PathLog> log = read_path_log(args.log);
+    Expected<PathLog> log = read_path_log_shown(args.log, options.progress);
     if (!log) {
         print_diagnostics("", "", log.errors());
         return kExitUsage;
@@ -96,7 +97,11 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
     }
     const std::vector<LogValue> beauty = log_beauty(*log);
     const double beauty_luminance = total_luminance(beauty);
-    const std::vector<LogAov> results = evaluate_log(*log, pointers);
+    const std::vector<LogAov> results = [&] {
+        ProgressLine line("evaluating " + std::to_string(pointers.size()) + " layers",
+                          options.progress);
+        return evaluate_log(*log, pointers, 0, line.callback());
+    }();
     std::vector<comp::ExrLayer> layers;
     for (std::size_t i = 0; i < named.size(); ++i) {
         const std::string& source = sources[i];
@@ -164,8 +169,9 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
         image.colour_space = "Linear Rec.709 (sRGB)";
         image.samples = log->info.samples();
         image.attributes = {"lpe:scene=" + log->info.scene};
+        ProgressLine line("writing " + args.output, options.progress);
         const std::vector<Diagnostic> errors =
-            comp::write_layers_exr(args.output, image, args.half);
+            comp::write_layers_exr(args.output, image, args.half, line.callback());
         if (!errors.empty()) {
             print_diagnostics("", "", errors);
             return kExitFailure;

@@ -15,7 +15,7 @@ namespace lpe::app {
 namespace {
 
 int run_info(const std::string& path, const GlobalOptions& options) {
-    Expected<PathLog> log = read_path_log(path);
+    Expected<PathLog> log = read_path_log_shown(path, options.progress);
     if (!log) {
         print_diagnostics("", "", log.errors());
         return kExitUsage;

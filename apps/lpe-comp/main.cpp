@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
                    "Limit on automaton states per expression (default 20000)")
         ->check(CLI::Range(std::size_t(16), std::size_t(10'000'000)));
     app.add_flag("--json", options.json, "Print reports as JSON");
+    app.add_option_function<std::string>(
+           "--progress",
+           [&options](const std::string& when) { parse_progress_mode(when, options.progress); },
+           "Progress of long steps on stderr: auto (on a terminal, default), always (plain lines "
+           "off a terminal too), never")
+        ->check(CLI::IsMember({"auto", "always", "never"}));
 
     int exit_code = kExitSuccess;
     add_match_command(app, options, exit_code);

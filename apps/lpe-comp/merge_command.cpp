@@ -20,10 +20,10 @@ struct MergeArgs {
     int mantissa_bits = 0;  ///< 0: the inputs' (the coarsest of them)
 };
 
-int run_merge(const MergeArgs& args) {
+int run_merge(const MergeArgs& args, ProgressMode progress) {
     std::vector<PathLog> logs;
     for (const std::string& path : args.inputs) {
-        Expected<PathLog> log = read_path_log(path);
+        Expected<PathLog> log = read_path_log_shown(path, progress);
         if (!log) {
             print_diagnostics("", "", log.errors());
             return kExitUsage;
@@ -62,7 +62,7 @@ int run_merge(const MergeArgs& args) {
 
 }  // namespace
 
-void add_merge_command(CLI::App& app, const GlobalOptions&, int& exit_code) {
+void add_merge_command(CLI::App& app, const GlobalOptions& options, int& exit_code) {
     auto args = std::make_shared<MergeArgs>();
     CLI::App* sub =
         app.add_subcommand("merge", "Combine path logs of disjoint sample ranges or crops");
@@ -75,7 +75,7 @@ void add_merge_command(CLI::App& app, const GlobalOptions&, int& exit_code) {
                     "Round the merged log's sums to this many mantissa bits (1 to 23, no more "
                     "than the inputs'; default: the coarsest input's)")
         ->check(CLI::Range(kMinMantissaBits, kFullMantissaBits));
-    sub->callback([args, &exit_code] { exit_code = run_merge(*args); });
+    sub->callback([args, &options, &exit_code] { exit_code = run_merge(*args, options.progress); });
 }
 
 }  // namespace lpe::app

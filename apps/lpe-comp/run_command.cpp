@@ -72,7 +72,7 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
                                 const GlobalOptions& options) {
     Input input;
     if (!spec.log.empty()) {
-        Expected<PathLog> log = read_path_log(spec.log);
+        Expected<PathLog> log = read_path_log_shown(spec.log, options.progress);
         if (!log) {
             print_diagnostics("", "", log.errors());
             return std::nullopt;
@@ -112,7 +112,11 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
         for (const CompiledExpression& c : compiled) {
             pointers.push_back(&c);
         }
-        std::vector<LogAov> certified = evaluate_log(*input.log, pointers);
+        std::vector<LogAov> certified = [&] {
+            ProgressLine line("evaluating " + std::to_string(pointers.size()) + " layers",
+                              options.progress);
+            return evaluate_log(*input.log, pointers, 0, line.callback());
+        }();
         for (std::size_t i = 0; i < layers.size(); ++i) {
             layers[i].image = comp::log_image(info, certified[i].image);
             certified[i].image = {};  // the report needs its totals only
@@ -677,7 +681,12 @@ int run(const RunArgs& args, const GlobalOptions& options) {
     if (spec.partition) {
         layers_exr.layers.push_back({"check_error", "layers' sum minus the beauty", sum.error});
     }
-    append(comp::write_layers_exr((out / spec.layers_file).string(), layers_exr, spec.half));
+    // Each EXR with its own progress line, as the writes are most of a big run.
+    auto write_exr = [&](const std::string& path, const comp::LayersImage& image) {
+        ProgressLine line("writing " + path, options.progress);
+        append(comp::write_layers_exr(path, image, spec.half, line.callback()));
+    };
+    write_exr((out / spec.layers_file).string(), layers_exr);
     comp::LayersImage comp_exr = layers_exr;
     comp_exr.beauty = comp_image;
     comp_exr.layers.clear();
@@ -687,7 +696,7 @@ int run(const RunArgs& args, const GlobalOptions& options) {
     comp_exr.attributes.push_back("lpe:comp=" + spec.path);
     std::vector<std::string> written{(out / spec.layers_file).string()};
     if (!spec.comp_file.empty()) {
-        append(comp::write_layers_exr((out / spec.comp_file).string(), comp_exr, spec.half));
+        write_exr((out / spec.comp_file).string(), comp_exr);
         written.push_back((out / spec.comp_file).string());
     }
     if (!args.no_pictures && (!spec.previews.empty() || !spec.contact_sheet.empty())) {

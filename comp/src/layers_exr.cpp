@@ -1,7 +1,6 @@
-// The layers EXR writer and reader, through OpenImageIO.
+// The layers EXR writer (libexr, OpenEXR's API) and reader (OpenImageIO, which reads what
+// other renderers write).
 #include "comp/layers_exr.h"
-
-#include "lpe/output_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -9,6 +8,8 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+
+#include "exr/exr_writer.h"
 
 namespace lpe::comp {
 
@@ -41,7 +42,8 @@ const ExrLayer* LayersImage::find(const std::string& name) const {
 
 std::vector<Diagnostic> write_layers_exr(const std::string& path,
                                          const LayersImage& image,
-                                         bool half) {
+                                         bool half,
+                                         const ProgressFn& progress) {
     const int width = image.beauty.width, height = image.beauty.height;
     for (const ExrLayer& layer : image.layers) {
         if (layer.image.width != width || layer.image.height != height) {
@@ -62,78 +64,54 @@ std::vector<Diagnostic> write_layers_exr(const std::string& path,
         }
     }
     const int channels = int(names.size());
-    OIIO::ImageSpec spec(width, height, channels,
-                         half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    spec.x = image.frame.x0, spec.y = image.frame.y0;
-    spec.full_x = 0, spec.full_y = 0;
-    spec.full_width = image.frame.full_width, spec.full_height = image.frame.full_height;
-    spec.channelnames = names;
-    spec.alpha_channel = has_alpha ? 3 : -1;
-    spec.attribute("compression", "zip");
+    exr::ExrImage out;
+    out.full_width = image.frame.full_width, out.full_height = image.frame.full_height;
+    out.x0 = image.frame.x0, out.y0 = image.frame.y0;
+    out.x1 = image.frame.x0 + width, out.y1 = image.frame.y0 + height;
+    out.half = half;
     if (!image.colour_space.empty()) {
-        // OpenImageIO keeps oiio:ColorSpace out of the file; the lpe: copy survives.
-        spec.attribute("oiio:ColorSpace", image.colour_space);
-        spec.attribute("lpe:colorspace", image.colour_space);
+        out.strings.emplace_back("lpe:colorspace", image.colour_space);
     }
     // EXR stores channels in alphabetical order; this keeps the order the layers were given.
     std::string order;
     for (const ExrLayer& layer : image.layers) {
         order += (order.empty() ? "" : ",") + layer.name;
     }
-    spec.attribute("lpe:layers", order);
-    // Rec.709 primaries and D65: what the renderer works in, for readers without OCIO.
-    const float chromaticities[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), chromaticities);
-    spec.attribute("Software", "lpe 0.1.0");
+    out.strings.emplace_back("lpe:layers", order);
+    out.strings.emplace_back("Software", "lpe 0.1.0");
     if (image.samples > 0) {
-        spec.attribute("lpe:samples", image.samples);
+        out.ints.emplace_back("lpe:samples", image.samples);
     }
     for (const std::string& attribute : image.attributes) {
         const std::size_t eq = attribute.find('=');
-        spec.attribute(attribute.substr(0, eq),
-                       eq == std::string::npos ? std::string() : attribute.substr(eq + 1));
+        out.strings.emplace_back(attribute.substr(0, eq), eq == std::string::npos
+                                                              ? std::string()
+                                                              : attribute.substr(eq + 1));
     }
     for (const ExrLayer& layer : image.layers) {
         if (!layer.expression.empty()) {
-            spec.attribute("lpe:aov:" + layer.name, layer.expression);
+            out.strings.emplace_back("lpe:aov:" + layer.name, layer.expression);
         }
         if (!layer.description.empty()) {
-            spec.attribute("lpe:description:" + layer.name, layer.description);
+            out.strings.emplace_back("lpe:description:" + layer.name, layer.description);
         }
     }
-    std::vector<float> pixels(image.beauty.pixel_count() * std::size_t(channels));
+    out.pixels.resize(image.beauty.pixel_count() * std::size_t(channels));
     for (std::size_t p = 0; p < image.beauty.pixel_count(); ++p) {
-        float* out = &pixels[p * std::size_t(channels)];
-        std::copy_n(&image.beauty.rgb[3 * p], 3, out);
+        float* to = &out.pixels[p * std::size_t(channels)];
+        std::copy_n(&image.beauty.rgb[3 * p], 3, to);
         int c = 3;
         if (has_alpha) {
-            out[c++] = image.alpha[p];
+            to[c++] = image.alpha[p];
         }
         for (const ExrLayer& layer : image.layers) {
-            std::copy_n(&layer.image.rgb[3 * p], 3, out + c);
+            std::copy_n(&layer.image.rgb[3 * p], 3, to + c);
             c += 3;
         }
     }
-    const std::filesystem::path target(path);
-    if (const std::optional<std::string> problem = output_path_problem(path)) {
+    out.channels = std::move(names);
+    if (const std::optional<std::string> problem = exr::write_exr_image(path, out, progress)) {
         return {file_error(path, *problem)};
-    }
-    const std::filesystem::path temporary = temporary_output_path(path, ".partial.exr");
-    auto out = OIIO::ImageOutput::create("exr");
-    if (!out || !out->open(temporary.string(), spec)) {
-        return {file_error(path, "cannot write: " + (out ? out->geterror() : OIIO::geterror()))};
-    }
-    const bool written = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-    const bool closed = out->close();
-    std::error_code ec;
-    if (!written || !closed) {
-        std::filesystem::remove(temporary, ec);
-        return {file_error(path, "cannot write: " + out->geterror())};
-    }
-    std::filesystem::rename(temporary, target, ec);
-    if (ec) {
-        std::filesystem::remove(temporary, ec);
-        return {file_error(path, "cannot rename the finished file into place: " + ec.message())};
     }
     return {};
 }

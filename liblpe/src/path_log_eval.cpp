@@ -1,6 +1,7 @@
 // Evaluating expressions over a path log: every key certified once per expression, then one pass
 // over the entries for all the expressions, pixel rows in parallel.
 #include "parallel_ranges.h"
+#include "progress_counter.h"
 
 #include "lpe/automaton.h"
 #include "lpe/path_log.h"
@@ -140,11 +141,15 @@ std::vector<LogValue> log_beauty(const PathLog& log, int nthreads) {
 
 std::vector<LogAov> evaluate_log(const PathLog& log,
                                  const std::vector<const CompiledExpression*>& expressions,
-                                 int nthreads) {
-    return evaluate_log(log, KeyVerdicts(log, expressions, nthreads), nthreads);
+                                 int nthreads,
+                                 const ProgressFn& progress) {
+    return evaluate_log(log, KeyVerdicts(log, expressions, nthreads), nthreads, progress);
 }
 
-std::vector<LogAov> evaluate_log(const PathLog& log, const KeyVerdicts& targets, int nthreads) {
+std::vector<LogAov> evaluate_log(const PathLog& log,
+                                 const KeyVerdicts& targets,
+                                 int nthreads,
+                                 const ProgressFn& progress) {
     const std::size_t n = targets.expressions();
 
     // The images, zeroed (and so first touched) on several threads; an ambiguous part only for
@@ -169,13 +174,16 @@ std::vector<LogAov> evaluate_log(const PathLog& log, const KeyVerdicts& targets,
         pass.images[j] = aovs[j].image.data();
         pass.images[n + j] = aovs[j].ambiguous.empty() ? nullptr : aovs[j].ambiguous.data();
     }
+    ProgressCounter rows_done(progress, height);
     parallel_ranges(height, 1, nthreads, [&](std::size_t y0, std::size_t y1) {
         if (targets.words() == 1) {
             pass.sum_rows<1>(y0, y1);
         } else {
             pass.sum_rows<0>(y0, y1);
         }
+        rows_done.add(y1 - y0);
     });
+    rows_done.finish();
 
     // Totals: rows in order; the distinct keys some entry of which was ambiguous.
     for (std::size_t y = 0; y < height; ++y) {

@@ -6,6 +6,7 @@
 #include "path_log_bands.h"
 #include "path_log_sections.h"
 #include "path_log_tables.h"
+#include "progress_counter.h"
 
 #include "lpe/output_file.h"
 #include "lpe/path_log.h"
@@ -41,7 +42,9 @@ void parallel_for_each(std::size_t n, int nthreads, const Body& body) {
     });
 }
 
-std::string whole_file(const std::string& path, bool& ok) {
+// The file's bytes, read in pieces of 16 MiB so that a watcher sees the reading advance. The
+// counter's total is set to three times the size: reading, inflating and decoding the bands.
+std::string whole_file(const std::string& path, bool& ok, ProgressCounter& progress) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     ok = bool(in);
     std::string bytes;
@@ -49,8 +52,14 @@ std::string whole_file(const std::string& path, bool& ok) {
         const std::streamoff size = in.tellg();
         in.seekg(0);
         bytes.resize(std::size_t(std::max<std::streamoff>(size, 0)));
-        in.read(bytes.data(), std::streamsize(bytes.size()));
-        ok = bool(in);
+        progress.set_total(3 * std::uint64_t(bytes.size()));
+        constexpr std::size_t kPiece = std::size_t(16) << 20;
+        for (std::size_t at = 0; ok && at < bytes.size(); at += kPiece) {
+            const std::size_t n = std::min(kPiece, bytes.size() - at);
+            in.read(bytes.data() + at, std::streamsize(n));
+            ok = bool(in);
+            progress.add(n);
+        }
     }
     return bytes;
 }
@@ -138,8 +147,13 @@ namespace {
 // threads into `log`'s pixel arrays, each allocated once.
 class BandReader {
 public:
-    BandReader(const std::string& path, int version, int nthreads, PathLog& log)
-        : m_path(path), m_version(version), m_nthreads(nthreads), m_log(log) {}
+    BandReader(
+        const std::string& path, int version, int nthreads, PathLog& log, ProgressCounter& progress)
+        : m_path(path),
+          m_version(version),
+          m_nthreads(nthreads),
+          m_log(log),
+          m_progress(progress) {}
 
     /// Reads the bands into the log; `file_entries` is the number of entries the file holds
     /// (END's total), which a version-1 file with repeated keys in a pixel has more of.
@@ -177,6 +191,7 @@ private:
     int m_version;
     int m_nthreads;
     PathLog& m_log;
+    ProgressCounter& m_progress;  ///< each band counts its stored size when inflated and decoded
 };
 
 bool BandReader::read(const std::vector<SectionView>& bands,
@@ -211,6 +226,7 @@ bool BandReader::read_v2(const std::vector<SectionView>& bands, Diagnostic& erro
         } else if (!read_band_shape_v2(raw[b], width, shapes[b])) {
             errors[b] = band_error(bands[b], "a size that does not match its rows and entries");
         }
+        m_progress.add(bands[b].covered.size());
     });
     if (first_error(errors, error)) {
         return false;
@@ -250,6 +266,7 @@ bool BandReader::read_v2(const std::vector<SectionView>& bands, Diagnostic& erro
             errors[b] = band_error(bands[b], why);
         }
         std::string().swap(raw[b]);
+        m_progress.add(bands[b].covered.size());
     });
     return !first_error(errors, error);
 }
@@ -270,6 +287,7 @@ bool BandReader::read_v1(const std::vector<SectionView>& bands,
                                    decoded[b], why)) {
             errors[b] = band_error(bands[b], why);
         }
+        m_progress.add(2 * bands[b].covered.size());
     });
     if (first_error(errors, error)) {
         return false;
@@ -309,9 +327,10 @@ bool BandReader::read_v1(const std::vector<SectionView>& bands,
 
 }  // namespace
 
-Expected<PathLog> read_path_log(const std::string& path, int nthreads) {
+Expected<PathLog> read_path_log(const std::string& path, int nthreads, const ProgressFn& progress) {
     bool readable = false;
-    const std::string file = whole_file(path, readable);
+    ProgressCounter counter(progress, 0);
+    const std::string file = whole_file(path, readable, counter);
     if (!readable) {
         return log_error(path, "cannot read: " + std::string(std::strerror(errno)));
     }
@@ -368,7 +387,7 @@ Expected<PathLog> read_path_log(const std::string& path, int nthreads) {
     }
     const SectionView end_view = view;
     std::uint64_t file_entries = 0;
-    if (!BandReader(path, version, nthreads, log).read(bands, file_entries, error)) {
+    if (!BandReader(path, version, nthreads, log, counter).read(bands, file_entries, error)) {
         return error;
     }
     if (!inflate_section(path, end_view, raw, error)) {
@@ -383,6 +402,7 @@ Expected<PathLog> read_path_log(const std::string& path, int nthreads) {
             path,
             "inconsistent: the log's totals do not match its contents (truncated or spliced?)");
     }
+    counter.finish();
     return log;
 }
 

@@ -146,6 +146,18 @@ add_test(NAME cli.log_eval_require_exact
          COMMAND bash ${EXPECT} 1 "re:--require-exact: some layers are ambiguous in this log"
                  $<TARGET_FILE:lpe-comp> eval small.lpl "--aov=deep=C.{3}<TS><RD>L" --require-exact)
 set_tests_properties(cli.log_eval_require_exact PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics")
+# Progress of the long steps, asked for off a terminal: a line per tenth of each step, each step
+# ending at 100 %. A bad --progress value is a usage error.
+add_test(NAME cli.log_eval_progress
+         COMMAND bash ${EXPECT} 0
+                 "re:reading small.lpl +[0-9]+%.*reading small.lpl +100%.*evaluating 1 layers +100%.*writing progress_layers.exr +100%"
+                 $<TARGET_FILE:lpe-comp> --progress always eval small.lpl --aov lighting
+                 -o progress_layers.exr)
+add_test(NAME cli.log_eval_bad_progress
+         COMMAND bash ${EXPECT} 2 "re:--progress: sometimes not in \\{auto,always,never\\}"
+                 $<TARGET_FILE:lpe-comp> --progress sometimes eval small.lpl --aov lighting)
+set_tests_properties(cli.log_eval_progress cli.log_eval_bad_progress
+                     PROPERTIES FIXTURES_REQUIRED small_log LABELS "diagnostics")
 lpe_log_cli_test(log_eval_bad_expression 2 eval small.lpl "--aov=bad=C<RD")
 lpe_log_cli_test(log_eval_not_a_log 2 eval ${CMAKE_CURRENT_SOURCE_DIR}/inputs/not_a_log.lpl --aov lighting)
 lpe_log_cli_test(log_merge 0 merge small.lpl more.lpl -o merged.lpl)

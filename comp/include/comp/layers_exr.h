@@ -9,6 +9,7 @@
 #include "comp/image.h"
 #include "lpe/diagnostic.h"
 #include "lpe/path_log.h"
+#include "lpe/progress.h"
 
 #include <string>
 #include <vector>
@@ -42,10 +43,13 @@ struct LayersImage {
     const ExrLayer* find(const std::string& name) const;
 };
 
-/// Writes `image` (temporary file, then rename). Returns the errors, empty on success.
+/// Writes `image` (temporary file, then rename) through libexr: the same layers give the same
+/// bytes, and half channels are clamped to +-65504, the largest half. `progress` counts the
+/// rows written. Returns the errors, empty on success.
 std::vector<Diagnostic> write_layers_exr(const std::string& path,
                                          const LayersImage& image,
-                                         bool half);
+                                         bool half,
+                                         const ProgressFn& progress = {});
 
 /// Reads any multi-layer EXR: the beauty from R G B (A), a layer from every NAME.R NAME.G NAME.B
 /// triple (also .r/.red and multi-part files whose parts are named), expressions from lpe:aov:*.

@@ -9,6 +9,7 @@
 #include "lpe/log_value.h"
 #include "lpe/path_key.h"
 #include "lpe/path_key_cache.h"
+#include "lpe/progress.h"
 
 #include <cstdint>
 #include <string>
@@ -67,7 +68,12 @@ std::vector<Diagnostic> write_path_log(const PathLog& log,
 /// Reads and validates a log of format version 1 or 2: any truncation, corruption or
 /// inconsistency is an error naming what is wrong and where. The bands are inflated and decoded
 /// on up to `nthreads` threads (0: all cores); the log read is the same for any thread count.
-Expected<PathLog> read_path_log(const std::string& path, int nthreads = 0);
+/// `progress` hears of the reading, the inflating and the decoding, in bytes of the file (each
+/// counted once per step); it reaches its total only when the whole log has been read and
+/// checked.
+Expected<PathLog> read_path_log(const std::string& path,
+                                int nthreads = 0,
+                                const ProgressFn& progress = {});
 /// Whether the file starts like a path log (its magic), to tell logs from EXRs by their bytes.
 bool is_path_log_file(const std::string& path);
 
@@ -145,12 +151,17 @@ private:
 /// its entries in log order; a luminance total sums each row's entries in order, then the rows
 /// in order. So the results do not depend on the thread count, nor on which expressions are
 /// evaluated together.
+/// `progress` counts the pixel rows summed.
 std::vector<LogAov> evaluate_log(const PathLog& log,
                                  const std::vector<const CompiledExpression*>& expressions,
-                                 int nthreads = 0);
+                                 int nthreads = 0,
+                                 const ProgressFn& progress = {});
 /// The same, with the keys already certified: result i is expression i of `verdicts`, which
 /// must have been built from this log.
-std::vector<LogAov> evaluate_log(const PathLog& log, const KeyVerdicts& verdicts, int nthreads = 0);
+std::vector<LogAov> evaluate_log(const PathLog& log,
+                                 const KeyVerdicts& verdicts,
+                                 int nthreads = 0,
+                                 const ProgressFn& progress = {});
 /// One expression: the same as its entry in a call with several.
 LogAov evaluate_log(const PathLog& log, const CompiledExpression& expression, int nthreads = 0);
 /// The beauty: every entry, per window pixel, pixel rows on up to `nthreads` threads.

@@ -9,7 +9,11 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 namespace lpe::comp {
 namespace {
@@ -124,6 +128,54 @@ TEST(LayersExr, AFailedWriteLeavesTheEarlierFile) {
                                   LayersImage{{2, 2, 0, 0}, ramp(2, 2, 1), {}, {}, {}, 0, {}, {}},
                                   false)
                      .empty());
+}
+
+std::string file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(LayersExr, SameLayersSameBytes) {
+    // Deterministic output: no capture date, so the same layers written a second apart are the
+    // same file (OpenImageIO stamped every file with the time it was written).
+    LayersImage image;
+    image.frame = {8, 5, 0, 0};
+    image.beauty = ramp(8, 5, 1.0f);
+    image.layers = {{"lighting", "C<RD>L", ramp(8, 5, 0.5f)}};
+    const std::string a = scratch("same_a.exr"), b = scratch("same_b.exr");
+    ASSERT_TRUE(write_layers_exr(a, image, false).empty());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    ASSERT_TRUE(write_layers_exr(b, image, false).empty());
+    EXPECT_EQ(file_bytes(a), file_bytes(b));
+    auto in = OIIO::ImageInput::open(a);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().find_attribute("DateTime"), nullptr);
+}
+
+TEST(LayersExr, HalfLayersClampToTheLargestHalfAndReportProgress) {
+    // A lamp seen directly is brighter than a half can hold; infinity would turn into NaN in the
+    // first grade, so the file keeps the largest finite half instead.
+    LayersImage image;
+    image.frame = {4, 40, 0, 0};
+    image.beauty = ramp(4, 40, 1.0f);
+    image.beauty.rgb[0] = 1e6f;
+    image.beauty.rgb[1] = -1e6f;
+    std::uint64_t largest = 0, total_heard = 0;
+    const ProgressFn watcher = [&](std::uint64_t done, std::uint64_t total) {
+        EXPECT_LE(done, total);
+        largest = std::max(largest, done);
+        total_heard = total;
+    };
+    const std::string path = scratch("half.exr");
+    ASSERT_TRUE(write_layers_exr(path, image, true, watcher).empty());
+    EXPECT_EQ(largest, 40u);  // rows
+    EXPECT_EQ(total_heard, 40u);
+    Expected<LayersImage> back = read_layers_exr(path);
+    ASSERT_TRUE(back) << back.errors().front().message;
+    EXPECT_EQ(back->beauty.rgb[0], 65504.0f);
+    EXPECT_EQ(back->beauty.rgb[1], -65504.0f);
+    EXPECT_EQ(back->beauty.rgb[17], 0.0f);
+    EXPECT_NEAR(back->beauty.rgb[5], image.beauty.rgb[5], 1e-3f);  // half's rounding, no more
 }
 
 TEST(SumCheck, FindsTheWorstPixelAndTheErrorImage) {

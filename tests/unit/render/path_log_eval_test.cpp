@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 
 namespace lpe::render {
 namespace {
@@ -159,6 +160,29 @@ TEST(PathLogEvalTest, ResultsDoNotDependOnTheThreadCount) {
         }
     }
     EXPECT_TRUE(same_bits(log_beauty(log, 1), log_beauty(log, 2)));
+}
+
+TEST(PathLogEvalTest, ProgressCountsEveryRowOnceAndChangesNothing) {
+    const PathLog log = short_prefix_log();
+    const std::vector<CompiledExpression> expressions = many_expressions();
+    const std::vector<LogAov> unwatched = evaluate_log(log, pointers(expressions), 2);
+    std::mutex mutex;
+    std::uint64_t largest = 0, calls = 0, last_total = 0;
+    const ProgressFn watcher = [&](std::uint64_t done, std::uint64_t total) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        EXPECT_LE(done, total);
+        largest = std::max(largest, done);
+        last_total = total;
+        ++calls;
+    };
+    const std::vector<LogAov> watched = evaluate_log(log, pointers(expressions), 2, watcher);
+    const std::uint64_t rows = std::uint64_t(log.info.window_height());
+    EXPECT_EQ(largest, rows);
+    EXPECT_EQ(last_total, rows);
+    EXPECT_GE(calls, 2u);
+    for (std::size_t i = 0; i < expressions.size(); ++i) {
+        expect_identical(unwatched[i], watched[i], expressions[i].expression().source);
+    }
 }
 
 TEST(PathLogEvalTest, NoExpressionsGiveNoResults) {

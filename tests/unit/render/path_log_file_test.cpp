@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <random>
 
 namespace lpe::render {
@@ -117,6 +118,53 @@ TEST(PathLogFileTest, LogsReadAreTheSameForAnyReaderThreadCount) {
         Expected<PathLog> back = read_path_log(path, threads);
         ASSERT_TRUE(back.has_value()) << back.errors().front().message;
         expect_same_log(f.log, *back);
+    }
+    std::filesystem::remove(path);
+}
+
+// What a progress watcher hears while a log is read: counts within the total, the largest one
+// growing with the work, and the total last, once the log has been read and checked. The same
+// log reads whether or not anyone watches.
+struct ProgressRecord {
+    std::mutex mutex;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> calls;
+    ProgressFn watcher() {
+        return [this](std::uint64_t done, std::uint64_t total) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            calls.emplace_back(done, total);
+        };
+    }
+};
+
+TEST(PathLogFileTest, ReadingReportsItsProgressAndEndsAtTheTotal) {
+    RenderSettings s = testing::small_room_settings();
+    s.height = 3 * 16 + 5;
+    const RenderedFrame f = render_logged(s);
+    const std::string path = temporary_path("progress.lpl");
+    ASSERT_TRUE(write_path_log(f.log, path).empty());
+    const std::uint64_t size = file_bytes(path).size();
+    for (int threads : {1, 2}) {
+        ProgressRecord record;
+        Expected<PathLog> back = read_path_log(path, threads, record.watcher());
+        ASSERT_TRUE(back.has_value()) << back.errors().front().message;
+        expect_same_log(f.log, *back);
+        // The file read once, then its four bands inflated and decoded: more than six calls.
+        ASSERT_GE(record.calls.size(), 6u) << threads << " threads";
+        for (const auto& [done, total] : record.calls) {
+            EXPECT_EQ(total, 3 * size);
+            EXPECT_LE(done, total);
+        }
+        EXPECT_EQ(record.calls.back().first, 3 * size);
+        EXPECT_LT(record.calls.front().first, 3 * size);
+    }
+    // A damaged log never reports itself complete.
+    std::string bytes = file_bytes(path);
+    bytes.resize(bytes.size() - 5);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    ProgressRecord record;
+    EXPECT_FALSE(read_path_log(path, 1, record.watcher()).has_value());
+    for (const auto& [done, total] : record.calls) {
+        EXPECT_LT(done, total);
     }
     std::filesystem::remove(path);
 }

@@ -1,0 +1,127 @@
+// lpe-comp's progress lines.
+#include "progress_line.h"
+
+#include "report.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace lpe::app {
+
+namespace {
+
+constexpr auto kQuietStart = std::chrono::milliseconds(500);
+constexpr auto kRedraw = std::chrono::milliseconds(100);
+
+std::string seconds(double s) {
+    char buffer[32];
+    if (s < 60) {
+        std::snprintf(buffer, sizeof buffer, "%.1fs", s);
+    } else {
+        std::snprintf(buffer, sizeof buffer, "%dm%02ds", int(s) / 60, int(s) % 60);
+    }
+    return buffer;
+}
+
+}  // namespace
+
+bool parse_progress_mode(const std::string& text, ProgressMode& mode) {
+    if (text == "auto") {
+        mode = ProgressMode::automatic;
+    } else if (text == "always") {
+        mode = ProgressMode::always;
+    } else if (text == "never") {
+        mode = ProgressMode::never;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+std::string progress_text(const std::string& what,
+                          std::uint64_t done,
+                          std::uint64_t total,
+                          double elapsed_seconds,
+                          bool bar) {
+    const double fraction = total > 0 ? double(std::min(done, total)) / double(total) : 1.0;
+    std::string text = what + "  ";
+    if (bar) {
+        constexpr int kWidth = 20;
+        const int filled = int(fraction * kWidth);
+        text += "[" + std::string(std::size_t(filled), '=')
+                + std::string(std::size_t(kWidth - filled), ' ') + "]  ";
+    }
+    char percent[16];
+    std::snprintf(percent, sizeof percent, "%3d%%", int(fraction * 100));
+    text += percent;
+    text += "  elapsed " + seconds(elapsed_seconds);
+    if (fraction > 0 && fraction < 1) {
+        text += "  ETA " + seconds(elapsed_seconds * (1 - fraction) / fraction);
+    }
+    return text;
+}
+
+ProgressLine::ProgressLine(std::string what, ProgressMode mode)
+    : m_what(std::move(what)),
+      m_tty(isatty(fileno(stderr)) != 0),
+      m_start(Clock::now()),
+      m_last_draw(m_start) {
+    m_enabled = mode == ProgressMode::always || (mode == ProgressMode::automatic && m_tty);
+}
+
+ProgressLine::~ProgressLine() {
+    if (!m_enabled) {
+        return;
+    }
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_tty && m_drawn) {
+        // Overwrite the bar with the step's total; ESC [K clears what the bar left to its right.
+        const double elapsed = std::chrono::duration<double>(Clock::now() - m_start).count();
+        std::fprintf(stderr, "\r%s: %s done in %s\x1b[K\n", program_name().c_str(), m_what.c_str(),
+                     seconds(elapsed).c_str());
+    }
+}
+
+ProgressFn ProgressLine::callback() {
+    if (!m_enabled) {
+        return {};
+    }
+    return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
+}
+
+void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
+    const std::lock_guard<std::mutex> lock(m_mutex);
+    if (total != m_total) {
+        m_total = total;
+        m_done = 0;
+    }
+    m_done = std::max(m_done, done);
+    const auto now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - m_start).count();
+    if (m_tty) {
+        const bool finished = m_done >= m_total;
+        if (now - m_start < kQuietStart || (now - m_last_draw < kRedraw && !finished)) {
+            return;
+        }
+        m_last_draw = now;
+        m_drawn = true;
+        std::fprintf(stderr, "\r%s: %s   ", program_name().c_str(),
+                     progress_text(m_what, m_done, m_total, elapsed, true).c_str());
+        std::fflush(stderr);
+        return;
+    }
+    const int tenth = m_total > 0 ? int(10 * std::min(m_done, m_total) / m_total) : 10;
+    if (tenth > m_last_tenth) {
+        m_last_tenth = tenth;
+        std::fprintf(stderr, "%s: %s\n", program_name().c_str(),
+                     progress_text(m_what, m_done, m_total, elapsed, false).c_str());
+    }
+}
+
+Expected<PathLog> read_path_log_shown(const std::string& path, ProgressMode mode) {
+    ProgressLine line("reading " + path, mode);
+    return read_path_log(path, 0, line.callback());
+}
+
+}  // namespace lpe::app
