@@ -1,14 +1,13 @@
-// The layers EXR writer (libexr, OpenEXR's API) and reader (OpenImageIO, which reads what
-// other renderers write).
+// The layers EXR writer and reader, through libexr (OpenEXR's API).
 #include "comp/layers_exr.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
 
+#include "exr/exr_reader.h"
 #include "exr/exr_writer.h"
 
 namespace lpe::comp {
@@ -27,6 +26,38 @@ int component(const std::string& suffix) {
                                                   {"red", 0}, {"green", 1}, {"blue", 2}};
     const auto it = names.find(suffix);
     return it == names.end() ? -1 : it->second;
+}
+
+// What the file says its pixels are: lpe's own tag, else the primaries of its chromaticities.
+// EXR's default primaries, when the attribute is absent, are Rec.709's, which OpenImageIO (and
+// lpe before it) called "Linear"; ACES's AP0 and AP1 are named as OCIO configs name them.
+// Other primaries are left untagged: the comp then says it assumes its working space.
+std::string tagged_colour_space(const exr::ExrPart& part) {
+    if (const auto tag = part.strings.find("lpe:colorspace"); tag != part.strings.end()) {
+        return tag->second;
+    }
+    if (!part.chromaticities) {
+        return "Linear";
+    }
+    struct Primaries {
+        const char* name;
+        float xy[8];
+    };
+    static const Primaries known[] = {
+        {"Linear", {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f}},
+        {"ACEScg", {0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f, 0.32168f, 0.33767f}},
+        {"ACES2065-1", {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.077f, 0.32168f, 0.33767f}},
+    };
+    for (const Primaries& p : known) {
+        bool same = true;
+        for (int i = 0; i < 8; ++i) {
+            same = same && std::abs((*part.chromaticities)[std::size_t(i)] - p.xy[i]) < 1e-3f;
+        }
+        if (same) {
+            return p.name;
+        }
+    }
+    return "";
 }
 
 }  // namespace
@@ -117,47 +148,47 @@ std::vector<Diagnostic> write_layers_exr(const std::string& path,
 }
 
 Expected<LayersImage> read_layers_exr(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        std::string why = OIIO::geterror();
-        return file_error(path, "cannot read as an image: " + (why.empty() ? "unknown" : why));
+    std::vector<exr::ExrPart> parts;
+    if (const std::optional<std::string> why = exr::read_exr_parts(path, parts)) {
+        return file_error(path, "cannot read as an EXR image: " + *why);
     }
+    if (parts.empty()) {
+        return file_error(path, "holds no image");
+    }
+    const exr::ExrPart& first = parts.front();
+    const int width = first.x1 - first.x0, height = first.y1 - first.y0;
     LayersImage result;
-    const OIIO::ImageSpec first = in->spec();
-    const int width = first.width, height = first.height;
-    result.frame = Frame{first.full_width, first.full_height, first.x, first.y};
-    // lpe's own tag first; OpenImageIO's guess ("Linear" for any EXR) otherwise.
-    result.colour_space =
-        first.get_string_attribute("lpe:colorspace", first.get_string_attribute("oiio:ColorSpace"));
-    result.samples = first.get_int_attribute("lpe:samples", 0);
+    result.frame = Frame{first.full_width, first.full_height, first.x0, first.y0};
+    result.colour_space = tagged_colour_space(first);
+    if (const auto samples = first.ints.find("lpe:samples"); samples != first.ints.end()) {
+        result.samples = samples->second;
+    }
     result.beauty = RgbImage(width, height);
     bool beauty_found[3] = {false, false, false};
     // Layers by name, in the order their first channel appears.
     std::vector<std::string> order;
     std::map<std::string, std::pair<ExrLayer, int>> found;  // layer, mask of components seen
 
-    for (int subimage = 0; in->seek_subimage(subimage, 0); ++subimage) {
-        const OIIO::ImageSpec& spec = in->spec();
-        if (spec.deep) {
+    for (std::size_t index = 0; index < parts.size(); ++index) {
+        const exr::ExrPart& part = parts[index];
+        if (part.deep) {
             return file_error(path,
                               "is a deep image; lpe reads flat layers (a path log holds "
                               "the deep data)");
         }
-        if (spec.width != width || spec.height != height || spec.x != first.x
-            || spec.y != first.y) {
+        if (part.x0 != first.x0 || part.y0 != first.y0 || part.x1 != first.x1
+            || part.y1 != first.y1) {
             return file_error(
-                path, "part " + std::to_string(subimage) + " has another data window than part 0");
+                path, "part " + std::to_string(index) + " has another data window than part 0");
         }
+        result.skipped.insert(result.skipped.end(), part.subsampled.begin(), part.subsampled.end());
         // A multi-part file may name a part and leave its channels bare (R G B).
-        const std::string part = subimage > 0 ? spec.get_string_attribute("name") : "";
-        std::vector<float> pixels(std::size_t(width) * height * spec.nchannels);
-        if (!in->read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
-            return file_error(path, "cannot read its pixels: " + in->geterror());
-        }
-        for (int c = 0; c < spec.nchannels; ++c) {
-            std::string name = spec.channelnames[c];
-            if (!part.empty() && name.find('.') == std::string::npos) {
-                name = part + "." + name;
+        const std::string prefix = index > 0 ? part.name : "";
+        const std::size_t nchannels = part.channels.size();
+        for (std::size_t c = 0; c < nchannels; ++c) {
+            std::string name = part.channels[c];
+            if (!prefix.empty() && name.find('.') == std::string::npos) {
+                name = prefix + "." + name;
             }
             const std::size_t dot = name.rfind('.');
             const std::string layer = dot == std::string::npos ? "" : name.substr(0, dot);
@@ -167,7 +198,7 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
             if (is_alpha) {
                 result.alpha.resize(std::size_t(width) * height);
                 for (std::size_t p = 0; p < result.alpha.size(); ++p) {
-                    result.alpha[p] = pixels[p * spec.nchannels + c];
+                    result.alpha[p] = part.pixels[p * nchannels + c];
                 }
                 continue;
             }
@@ -191,7 +222,7 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
                 target = &it->second.first.image;
             }
             for (std::size_t p = 0; p < target->pixel_count(); ++p) {
-                target->rgb[3 * p + k] = pixels[p * spec.nchannels + c];
+                target->rgb[3 * p + k] = part.pixels[p * nchannels + c];
             }
         }
     }
@@ -199,8 +230,12 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
         return file_error(path, "has no beauty: lpe needs the channels R, G and B");
     }
     // The writer's layer order when it recorded one, then whatever else the file holds.
+    auto attribute = [&](const std::string& name) {
+        const auto it = first.strings.find(name);
+        return it == first.strings.end() ? std::string() : it->second;
+    };
     std::vector<std::string> ordered;
-    std::stringstream recorded(first.get_string_attribute("lpe:layers"));
+    std::stringstream recorded(attribute("lpe:layers"));
     for (std::string name; std::getline(recorded, name, ',');) {
         if (found.count(name) && std::find(ordered.begin(), ordered.end(), name) == ordered.end()) {
             ordered.push_back(name);
@@ -222,10 +257,8 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
             }
             continue;
         }
-        if (in->seek_subimage(0, 0)) {
-            layer.expression = in->spec().get_string_attribute("lpe:aov:" + name);
-            layer.description = in->spec().get_string_attribute("lpe:description:" + name);
-        }
+        layer.expression = attribute("lpe:aov:" + name);
+        layer.description = attribute("lpe:description:" + name);
         result.layers.push_back(std::move(layer));
     }
     return result;

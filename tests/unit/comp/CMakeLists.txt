@@ -19,6 +19,7 @@ endif()
 # Grades, comp files, layers EXRs, sums and the remainder.
 lpe_add_comp_gtest(grade_test SOURCES grade_test.cpp LIBS lpe::comp LABELS unit)
 lpe_add_comp_gtest(comp_file_test SOURCES comp_file_test.cpp LIBS lpe::comp LABELS unit)
+# Foreign files are written with OpenImageIO and with OpenEXR directly (parts, deep, primaries).
 lpe_add_comp_gtest(layers_exr_test SOURCES layers_exr_test.cpp
-    LIBS lpe::comp OpenImageIO::OpenImageIO LABELS unit)
+    LIBS lpe::comp OpenImageIO::OpenImageIO OpenEXR::OpenEXR LABELS unit)
 lpe_add_comp_gtest(energy_report_test SOURCES energy_report_test.cpp LIBS lpe::comp LABELS unit)

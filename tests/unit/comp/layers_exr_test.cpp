@@ -6,6 +6,15 @@
 #include "comp/recombine.h"
 #include "lpe/parser.h"
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDeepFrameBuffer.h>
+#include <OpenEXR/ImfDeepScanLineOutputFile.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfMultiPartOutputFile.h>
+#include <OpenEXR/ImfOutputPart.h>
+#include <OpenEXR/ImfPartType.h>
+#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -98,6 +107,95 @@ TEST(LayersExr, ReadsForeignNamingAndSetsLoneChannelsAside) {
     const SumCheck sum = check_sum(
         {&image->find("VRayLighting")->image, &image->find("diffuse")->image}, image->beauty);
     EXPECT_EQ(sum.max_absolute_error, 0.0);
+}
+
+// A header of `w` x `h` float channels, as another renderer's writer would make it.
+Imf::Header foreign_header(int w, int h, const std::vector<std::string>& names) {
+    Imf::Header header(w, h);
+    for (const std::string& name : names) {
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    }
+    header.setType(Imf::SCANLINEIMAGE);  // the multi-part writer wants every part's type
+    return header;
+}
+
+// Writes parts of constant channels: each part's names and one value per channel.
+void write_parts(const std::string& path,
+                 const std::vector<Imf::Header>& headers,
+                 const std::vector<std::vector<float>>& values) {
+    Imf::MultiPartOutputFile file(path.c_str(), headers.data(), int(headers.size()));
+    for (std::size_t p = 0; p < headers.size(); ++p) {
+        const Imath::Box2i window = headers[p].dataWindow();
+        const int w = window.max.x + 1, h = window.max.y + 1;
+        std::vector<std::vector<float>> planes;
+        Imf::FrameBuffer buffer;
+        std::size_t c = 0;
+        for (auto it = headers[p].channels().begin(); it != headers[p].channels().end();
+             ++it, ++c) {
+            planes.emplace_back(std::size_t(w) * h, values[p][c]);
+            buffer.insert(it.name(),
+                          Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(planes.back().data()),
+                                     sizeof(float), sizeof(float) * w));
+        }
+        Imf::OutputPart part(file, int(p));
+        part.setFrameBuffer(buffer);
+        part.writePixels(h);
+    }
+}
+
+TEST(LayersExr, ReadsNamedPartsWithBareChannels) {
+    // Several renderers write one part per AOV, named after it, with channels R G B.
+    Imf::Header beauty = foreign_header(3, 2, {"B", "G", "R"});
+    beauty.setName("rgba");
+    Imf::Header lighting = foreign_header(3, 2, {"B", "G", "R"});
+    lighting.setName("VRayLighting");
+    const std::string path = scratch("parts.exr");
+    write_parts(path, {beauty, lighting}, {{0.25f, 0.5f, 1.0f}, {0.125f, 0.25f, 0.5f}});
+    Expected<LayersImage> image = read_layers_exr(path);
+    ASSERT_TRUE(image) << image.errors().front().message;
+    ASSERT_EQ(image->layers.size(), 1u);
+    EXPECT_EQ(image->layers[0].name, "VRayLighting");
+    EXPECT_EQ(image->beauty.rgb[0], 1.0f);  // R, though B comes first in the file
+    EXPECT_EQ(image->layers[0].image.rgb[2], 0.125f);
+    EXPECT_EQ(image->colour_space, "Linear");  // no chromaticities: EXR's default, Rec.709
+}
+
+TEST(LayersExr, NamesAcesPrimariesAndRefusesDeepFiles) {
+    Imf::Header acescg = foreign_header(2, 2, {"B", "G", "R"});
+    Imf::addChromaticities(acescg, Imf::Chromaticities({0.713f, 0.293f}, {0.165f, 0.830f},
+                                                       {0.128f, 0.044f}, {0.32168f, 0.33767f}));
+    const std::string path = scratch("acescg.exr");
+    write_parts(path, {acescg}, {{0.0f, 0.0f, 0.0f}});
+    Expected<LayersImage> image = read_layers_exr(path);
+    ASSERT_TRUE(image) << image.errors().front().message;
+    EXPECT_EQ(image->colour_space, "ACEScg");
+
+    Imf::Header deep = foreign_header(2, 2, {"A", "B", "G", "R"});
+    deep.setType(Imf::DEEPSCANLINE);
+    deep.compression() = Imf::ZIPS_COMPRESSION;
+    const std::string deep_path = scratch("deep.exr");
+    {
+        Imf::DeepScanLineOutputFile file(deep_path.c_str(), deep);
+        // One sample a pixel, every channel 0.5: OpenEXR wants a slice for each channel.
+        std::vector<unsigned int> counts(4, 1);
+        std::vector<float> values(4, 0.5f);
+        std::vector<const float*> pointers(4);
+        for (std::size_t p = 0; p < 4; ++p) {
+            pointers[p] = &values[p];
+        }
+        Imf::DeepFrameBuffer buffer;
+        buffer.insertSampleCountSlice(Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data()),
+                                                 sizeof(unsigned), 2 * sizeof(unsigned)));
+        for (const char* name : {"A", "B", "G", "R"}) {
+            buffer.insert(name, Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(pointers.data()),
+                                               sizeof(float*), 2 * sizeof(float*), sizeof(float)));
+        }
+        file.setFrameBuffer(buffer);
+        file.writePixels(2);
+    }
+    Expected<LayersImage> refused = read_layers_exr(deep_path);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.errors().front().message.find("is a deep image"), std::string::npos);
 }
 
 TEST(LayersExr, RefusesFilesWithoutABeautyOrThatAreNotImages) {

@@ -1,0 +1,31 @@
+// Reading the flat parts of any OpenEXR file as float channels, with the header attributes a
+// reader of layers needs: what lpe-comp takes in from lpe and from other renderers.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lpe::exr {
+
+struct ExrPart {
+    std::string name;                     ///< the part's `name` attribute ("" when it has none)
+    int full_width = 0, full_height = 0;  ///< the display window's size
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;   ///< the data window [x0, x1) x [y0, y1)
+    bool deep = false;                    ///< a deep part: no pixels read
+    std::vector<std::string> channels;    ///< in the file's (alphabetical) order
+    /// The data window's rows, channels.size() values a pixel, every type converted to float
+    /// (unsigned integers by value). Empty for a deep part.
+    std::vector<float> pixels;
+    std::vector<std::string> subsampled;         ///< channels sampled below one per pixel: not read
+    std::map<std::string, std::string> strings;  ///< string attributes
+    std::map<std::string, int> ints;             ///< int attributes
+    std::optional<std::vector<float>> chromaticities;  ///< red, green, blue, white (x, y) each
+};
+
+/// Reads every part of the file. Returns why it cannot (not an EXR, damaged, truncated), or
+/// nothing.
+std::optional<std::string> read_exr_parts(const std::string& path, std::vector<ExrPart>& parts);
+
+}  // namespace lpe::exr
