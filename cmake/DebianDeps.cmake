@@ -37,3 +37,8 @@ find_package(tomlplusplus 3 CONFIG REQUIRED)
 
 # zstd compresses the path log's sections (format v2); Debian's libzstd-dev ships a CMake config.
 find_package(zstd CONFIG REQUIRED)
+
+# The comp's pictures: PNGs through libpng and the contact sheet's labels through FreeType
+# (CMake's own find modules; Debian's libpng-dev and libfreetype-dev).
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)

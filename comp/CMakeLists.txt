@@ -1,12 +1,13 @@
-# comp: evaluating AOVs from path logs and writing them as layers (grades, colour and checks to come).
+# comp: evaluating AOVs from path logs and writing them as layers, grades, colour, checks. No
+# OpenImageIO: EXRs go through libexr, PNGs through libpng, labels through FreeType.
 add_library(lpe_comp src/layers_exr.cpp src/grade.cpp src/checks.cpp src/comp_file.cpp src/recombine.cpp)
 add_library(lpe::comp ALIAS lpe_comp)
 target_include_directories(lpe_comp PUBLIC include PRIVATE src)
-target_link_libraries(lpe_comp PUBLIC lpe::lpe PRIVATE lpe_warnings lpe::exr OpenImageIO::OpenImageIO TBB::tbb tomlplusplus::tomlplusplus)
+target_link_libraries(lpe_comp PUBLIC lpe::lpe PRIVATE lpe_warnings lpe::exr TBB::tbb tomlplusplus::tomlplusplus)
 
-# Colour and pictures: OpenColorIO conversions, PNGs and contact sheets.
-target_sources(lpe_comp PRIVATE src/colour.cpp src/pictures.cpp)
-target_link_libraries(lpe_comp PRIVATE OpenColorIO::OpenColorIO TBB::tbb)
+# Colour and pictures: OpenColorIO conversions, PNGs (libpng) and contact sheets (FreeType).
+target_sources(lpe_comp PRIVATE src/colour.cpp src/pictures.cpp src/png_file.cpp src/text_renderer.cpp)
+target_link_libraries(lpe_comp PRIVATE OpenColorIO::OpenColorIO TBB::tbb PNG::PNG Freetype::Freetype)
 
 # The shipped OCIO config, embedded as a string so that lpe-comp works from any directory.
 # Editing config.ocio re-runs CMake, which rewrites the generated source only if it changed.

@@ -9,6 +9,7 @@ packages=(
     libopencolorio-dev opencolorio-tools
     libembree-dev libcli11-dev libtbb-dev libtinygltf-dev nlohmann-json3-dev
     libgtest-dev libbenchmark-dev zlib1g-dev libzstd-dev libtomlplusplus-dev fonts-dejavu-core
+    libpng-dev libfreetype-dev
     clang-format-14 zstd
 )
 # Extra tools a script may ask for: `scripts/setup.sh fuzz` adds clang and libFuzzer's runtime.

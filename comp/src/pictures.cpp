@@ -1,13 +1,13 @@
-// PNG output and contact sheets, through OpenImageIO (its PNG writer and FreeType text).
+// PNG output (libpng) and contact sheets (labels drawn with FreeType).
 #include "comp/pictures.h"
+
+#include "png_file.h"
+#include "text_renderer.h"
 
 #include "lpe/output_file.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -110,50 +110,51 @@ Expected<Fonts> find_fonts(const std::string& directory) {
     return Fonts{(has_bold ? bold : regular).string(), (has_regular ? regular : bold).string()};
 }
 
-// `text` as OpenImageIO 2.4 can draw it: on one line, and in ASCII, because its UTF-8 decoder
-// (Strutil::utf8_to_unicode, used by render_text) keeps only the last byte's low six bits, so
-// "\u03b1" would come out as '1'. Each other character becomes '?', so the label still shows that
-// something was there.
-std::string drawable(const std::string& text) {
-    std::string out;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const unsigned char c = static_cast<unsigned char>(text[i]);
-        if (c < 0x80) {
-            out += c < 0x20 ? ' ' : char(c);
-        } else if ((c & 0xC0) != 0x80) {  // the first byte of a multi-byte character
-            out += '?';
-        }
-    }
+// `text` on one line: line breaks and tabs become spaces (the renderer draws any other
+// control character as a space too).
+std::string one_line(const std::string& text) {
+    std::string out = text;
+    std::replace_if(
+        out.begin(), out.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
     return out;
 }
 
 // `text` cut to its longest prefix that fits `max_width` pixels with "..." appended.
-Expected<std::string> fit_text(const std::string& text,
+Expected<std::string> fit_text(TextRenderer& renderer,
+                               const std::string& text,
                                int size,
                                const std::string& font,
                                int max_width) {
     if (text.empty()) {
         return text;
     }
-    auto width = [&](const std::string& candidate) -> int {
-        const OIIO::ROI extent = OIIO::ImageBufAlgo::text_size(candidate, size, font);
-        return extent.defined() ? extent.xend : -1;
-    };
-    const int full = width(text);
-    if (full < 0) {
-        return bad_file(font + ": cannot measure text with this font: " + OIIO::geterror());
+    Expected<int> full = renderer.width(text, font, size);
+    if (!full) {
+        return full.errors();
     }
-    if (full <= max_width) {
+    if (*full <= max_width) {
         return text;
     }
     // Binary search for the longest prefix that still fits with the ellipsis: widths only grow
-    // as characters are added.
+    // as characters are added. Prefixes end before a UTF-8 continuation byte.
     const std::string ellipsis = "...";
+    auto starts_character = [&](std::size_t i) {
+        return i >= text.size() || (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80;
+    };
     std::size_t fits = 0, too_many = text.size();
     while (too_many - fits > 1) {
-        const std::size_t mid = (fits + too_many) / 2;
-        const int w = width(text.substr(0, mid) + ellipsis);
-        (w >= 0 && w <= max_width ? fits : too_many) = mid;
+        std::size_t mid = (fits + too_many) / 2;
+        while (mid > fits && !starts_character(mid)) {
+            --mid;
+        }
+        if (mid == fits) {
+            break;
+        }
+        Expected<int> w = renderer.width(text.substr(0, mid) + ellipsis, font, size);
+        if (!w) {
+            return w.errors();
+        }
+        (*w <= max_width ? fits : too_many) = mid;
     }
     return text.substr(0, fits) + ellipsis;
 }
@@ -166,23 +167,22 @@ struct Label {
 };
 
 // Draws `label` with its baseline at (x, y), clipped to `band`.
-std::vector<Diagnostic> draw_text(
-    OIIO::ImageBuf& sheet, int x, int y, const Label& label, int max_width, OIIO::ROI band) {
+std::vector<Diagnostic> draw_text(TextRenderer& renderer,
+                                  Rgb8Image& sheet,
+                                  int x,
+                                  int y,
+                                  const Label& label,
+                                  int max_width,
+                                  ClipBox band) {
     Expected<std::string> fitted =
-        fit_text(drawable(label.text), label.size, label.font, max_width);
+        fit_text(renderer, one_line(label.text), label.size, label.font, max_width);
     if (!fitted) {
         return fitted.errors();
     }
     if (fitted->empty()) {
         return {};
     }
-    const bool drawn = OIIO::ImageBufAlgo::render_text(
-        sheet, x, y, *fitted, label.size, label.font, OIIO::cspan<float>(label.colour, 3),
-        OIIO::ImageBufAlgo::TextAlignX::Left, OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, band);
-    if (!drawn) {
-        return {bad_file(label.font + ": cannot draw text: " + sheet.geterror())};
-    }
-    return {};
+    return renderer.draw(sheet, x, y, *fitted, label.font, label.size, label.colour, band);
 }
 
 }  // namespace
@@ -201,18 +201,11 @@ std::vector<Diagnostic> write_png(const std::string& path, const Rgb8Image& imag
         return std::vector<Diagnostic>{bad_file(path + ": " + *problem)};
     }
     const std::filesystem::path temporary = temporary_output_path(path, ".partial.png");
-    const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out || !out->open(temporary.string(), spec)) {
-        return failure(out ? out->geterror() : OIIO::geterror());
-    }
-    const bool written = out->write_image(OIIO::TypeDesc::UINT8, image.rgb.data());
-    const bool closed = out->close();
     std::error_code ec;
-    if (!written || !closed) {
-        const std::string why = out->geterror();
+    if (const std::optional<std::string> why =
+            write_png_file(temporary.string(), image.width, image.height, image.rgb)) {
         std::filesystem::remove(temporary, ec);
-        return failure(why);
+        return failure(*why);
     }
     std::filesystem::rename(temporary, target, ec);
     if (ec) {
@@ -264,9 +257,7 @@ Expected<Rgb8Image> contact_sheet(const std::vector<ContactTile>& tiles,
     Rgb8Image sheet(gap + columns * (cell_width + gap), gap + rows * (cell_height + gap));
     fill(sheet, 0, 0, {sheet.width, sheet.height}, kSheetColour);
 
-    // The text is drawn straight into the sheet's bytes through an ImageBuf that wraps them.
-    OIIO::ImageBuf canvas(OIIO::ImageSpec(sheet.width, sheet.height, 3, OIIO::TypeDesc::UINT8),
-                          sheet.rgb.data());
+    TextRenderer renderer;
     for (int i = 0; i < n; ++i) {
         const int x = gap + (i % columns) * (cell_width + gap);
         const int y = gap + (i / columns) * (cell_height + gap);
@@ -277,7 +268,7 @@ Expected<Rgb8Image> contact_sheet(const std::vector<ContactTile>& tiles,
         // The label band: title, then caption, each cut to the cell's width.
         const int band_y = y + image_height;
         fill(sheet, x, band_y, {cell_width, label_height}, kBandColour);
-        const OIIO::ROI band(x, x + cell_width, band_y, band_y + label_height);
+        const ClipBox band{x, band_y, x + cell_width, band_y + label_height};
         const int text_width = cell_width - 2 * kTextInset;
         const int title_baseline = band_y + kTextInset / 2 + options.title_size;
         const int caption_baseline = title_baseline + kTextInset + options.caption_size;
@@ -295,7 +286,7 @@ Expected<Rgb8Image> contact_sheet(const std::vector<ContactTile>& tiles,
                 continue;
             }
             std::vector<Diagnostic> errors =
-                draw_text(canvas, x + kTextInset, baseline, label, text_width, band);
+                draw_text(renderer, sheet, x + kTextInset, baseline, label, text_width, band);
             if (!errors.empty()) {
                 return errors;
             }

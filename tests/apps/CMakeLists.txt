@@ -98,8 +98,12 @@ set_tests_properties(cli.render_image_reader_missing cli.render_without_images_n
                      PROPERTIES ENVIRONMENT ${NO_READER})
 add_test(NAME cli.render_does_not_link_openimageio
          COMMAND bash -c "! ldd \"$1\" | grep OpenImageIO" ldd_check $<TARGET_FILE:lpe-render>)
+# lpe-comp reads and writes EXRs through libexr and PNGs through libpng: no OpenImageIO either.
+add_test(NAME cli.comp_does_not_link_openimageio
+         COMMAND bash -c "! ldd \"$1\" | grep OpenImageIO" ldd_check $<TARGET_FILE:lpe-comp>)
 set_tests_properties(cli.render_without_images_needs_no_image_reader
-                     cli.render_does_not_link_openimageio PROPERTIES LABELS "diagnostics")
+                     cli.render_does_not_link_openimageio cli.comp_does_not_link_openimageio
+                     PROPERTIES LABELS "diagnostics")
 
 add_test(NAME cli.render_failure_leaves_output_intact
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_intact.sh $<TARGET_FILE:lpe-render>

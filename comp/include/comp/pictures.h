@@ -47,8 +47,8 @@ struct ContactSheetOptions {
 
 /// Lays `tiles` out in order, row by row, on a dark background: each thumbnail centred in its
 /// image area, its title and caption on a dark-grey band below. Thumbnails average the source
-/// pixels each of their pixels covers. Labels are drawn in ASCII (OpenImageIO 2.4 garbles other
-/// characters, so each is shown as '?'). No tiles gives an empty (0 × 0) picture. When neither
+/// pixels each of their pixels covers. Labels are UTF-8, drawn with FreeType; a character the
+/// font lacks is shown as '?'. No tiles gives an empty (0 × 0) picture. When neither
 /// font is in `font_directory`, or one cannot be drawn, the result is a BadFile error.
 Expected<Rgb8Image> contact_sheet(const std::vector<ContactTile>& tiles,
                                   const ContactSheetOptions& options = {});

@@ -216,13 +216,25 @@ TEST(ContactSheetTest, SameTilesGiveTheSameBytes) {
     EXPECT_EQ(a->rgb, b->rgb);
 }
 
-TEST(ContactSheetTest, NonAsciiCharactersAreShownAsQuestionMarks) {
-    // OpenImageIO 2.4 would draw U+03B1 as '1'; the sheet shows '?' instead.
-    std::vector<ContactTile> greek = tiles_of(1, 50, 50), marks = tiles_of(1, 50, 50);
+TEST(ContactSheetTest, UnicodeLabelsAreDrawnAndMissingGlyphsShownAsQuestionMarks) {
+    // Labels are UTF-8: Greek (in DejaVu Sans) is drawn as itself, not as question marks; a
+    // character the font lacks (U+4E2D, CJK) is drawn as '?'; a malformed byte as U+FFFD.
+    std::vector<ContactTile> greek = tiles_of(1, 50, 50), marks = tiles_of(1, 50, 50),
+                             cjk = tiles_of(1, 50, 50), bad = tiles_of(1, 50, 50);
     greek[0].title = "\u03b1\u03b2 layer", marks[0].title = "?? layer";
-    Expected<Rgb8Image> a = contact_sheet(greek), b = contact_sheet(marks);
-    ASSERT_TRUE(a.has_value() && b.has_value());
-    EXPECT_EQ(a->rgb, b->rgb);
+    cjk[0].title = "\u4e2d layer", bad[0].title = "\xff layer";
+    Expected<Rgb8Image> a = contact_sheet(greek), b = contact_sheet(marks), c = contact_sheet(cjk),
+                        d = contact_sheet(bad);
+    ASSERT_TRUE(a.has_value() && b.has_value() && c.has_value() && d.has_value());
+    EXPECT_NE(a->rgb, b->rgb);
+    marks[0].title = "? layer";
+    Expected<Rgb8Image> one_mark = contact_sheet(marks);
+    ASSERT_TRUE(one_mark.has_value());
+    EXPECT_EQ(c->rgb, one_mark->rgb);
+    marks[0].title = "\ufffd layer";
+    Expected<Rgb8Image> replacement = contact_sheet(marks);
+    ASSERT_TRUE(replacement.has_value());
+    EXPECT_EQ(d->rgb, replacement->rgb);
 }
 
 TEST(ContactSheetTest, MissingFontsAreAnError) {
