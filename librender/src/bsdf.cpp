@@ -115,7 +115,20 @@ void list_present(BsdfConstants& k) {
 BsdfConstants every_lobe(BsdfConstants k) {
     k.present.fill(true);
     list_present(k);
+    k.flat_albedo = false;
     return k;
+}
+
+// Whether every entry is finite and not negative: then 0 times it is +0.
+bool finite_non_negative(const std::array<float, AlbedoTables::kSize>& table) {
+    return std::all_of(table.begin(), table.end(),
+                       [](float x) { return std::isfinite(x) && x >= 0; });
+}
+
+// Whether every entry is +0 (not -0): then a lookup, (1 - f) * a + f * b, is +0.
+bool all_positive_zero(const std::array<float, AlbedoTables::kSize>& table) {
+    return std::all_of(table.begin(), table.end(),
+                       [](float x) { return x == 0 && !std::signbit(x); });
 }
 
 }  // namespace
@@ -199,7 +212,7 @@ float AlbedoTables::lookup(const std::array<float, kSize>& table, float cos_o) {
     return lookup(table, locate(cos_o));
 }
 
-BsdfConstants BsdfConstants::compute(const Material& m) {
+BsdfConstants BsdfConstants::compute(const Material& m, const AlbedoTables* tables) {
     BsdfConstants k;
     k.coat = std::clamp(m.clearcoat, 0.0f, 1.0f);
     k.metal = std::clamp(m.metallic, 0.0f, 1.0f);
@@ -214,6 +227,13 @@ BsdfConstants BsdfConstants::compute(const Material& m) {
         k.delta[i] = lobe_is_delta(LobeKind(i), m);
     }
     list_present(k);
+    // With a zero coat factor, 1 - coat * E_coat is exactly 1 and the coat weight +0 for any
+    // finite E_coat >= 0; with a zero sheen maximum, the sheen normalisation is never set and
+    // E_sheen * 0 is +0; with +0 tables, E_spec is +0 by the lookup's arithmetic.
+    k.flat_albedo = tables != nullptr && k.coat == 0 && finite_non_negative(tables->coat)
+                    && k.sheen_max == 0 && finite_non_negative(tables->sheen)
+                    && all_positive_zero(tables->specular_outside)
+                    && all_positive_zero(tables->specular_inside);
     return k;
 }
 
@@ -242,20 +262,25 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
     // constants, so that the two constructors give the same bits.
     const Material& m = material;
     const float cos_o = m_wo.z;
-    // The tables' grazing end is kGrazingCos = the smallest m_wo.z, so the sheen normalisation
-    // reads the same position as the weights.
-    const AlbedoTables::Position at = AlbedoTables::locate(cos_o);
-    const float e_coat = AlbedoTables::lookup(tables.coat, at);
+    // Where the constants say the lookups cannot matter, zeros stand in for them: the same
+    // bits below (BsdfConstants::flat_albedo), without locating cos_o or reading three tables.
+    float e_coat = 0, sheen_albedo = 0, e_spec = 0;
+    if (!k.flat_albedo) {
+        // The tables' grazing end is kGrazingCos = the smallest m_wo.z, so the sheen
+        // normalisation reads the same position as the weights.
+        const AlbedoTables::Position at = AlbedoTables::locate(cos_o);
+        e_coat = AlbedoTables::lookup(tables.coat, at);
+        sheen_albedo = AlbedoTables::lookup(tables.sheen, at);
+        const bool from_inside = !m.thin_walled && !entering;
+        e_spec = AlbedoTables::lookup(
+            from_inside ? tables.specular_inside : tables.specular_outside, at);
+    }
     m_scale_below_coat = 1 - k.coat * e_coat;
-    const float sheen_albedo = AlbedoTables::lookup(tables.sheen, at);
     if (k.sheen_max > 0) {
         m_sheen_normalisation = 1 / std::max(1.0f, sheen_albedo);
     }
     const float e_sheen = sheen_albedo * k.sheen_max;
     m_scale_below_sheen = m_scale_below_coat * (1 - std::min(1.0f, e_sheen));
-    const bool from_inside = !m.thin_walled && !entering;
-    const float e_spec =
-        AlbedoTables::lookup(from_inside ? tables.specular_inside : tables.specular_outside, at);
     m_scale_below_specular = 1 - e_spec;
 
     const float dielectric = m_scale_below_sheen * (1 - k.metal);

@@ -57,7 +57,7 @@ Expected<RenderedFrame> render(const Scene& scene,
     std::vector<BsdfConstants> bsdf_constants;
     for (const Material& m : scene.materials) {
         albedo.push_back(AlbedoTables::compute(m));
-        bsdf_constants.push_back(BsdfConstants::compute(m));
+        bsdf_constants.push_back(BsdfConstants::compute(m, &albedo.back()));
     }
     std::vector<BoundAov> bound;
     for (const AovRequest& aov : aovs) {

@@ -90,8 +90,15 @@ struct BsdfConstants {
     std::array<std::uint8_t, kLobeCount> present_lobes{};  ///< the present lobes, in order
     int present_count = 0;
     std::array<bool, kLobeCount> delta{};  ///< lobe_is_delta() of each lobe
+    /// The layers above the base scale nothing at any angle: the coat and sheen factors are 0
+    /// (times finite, non-negative table entries) and the dielectric specular tables hold only
+    /// +0. The albedo lookups then give the same bits as zeros, so SurfaceBsdf skips them (a
+    /// Lambertian surface, say). Set only from the tables, never by the reference constructor.
+    bool flat_albedo = false;
 
-    static BsdfConstants compute(const Material& material);
+    /// The constants of `material`; `tables` (AlbedoTables::compute(material)) decide
+    /// flat_albedo, which stays false without them.
+    static BsdfConstants compute(const Material& material, const AlbedoTables* tables = nullptr);
 };
 
 /// One lobe's sample: the direction, f * |cos| / pdf, and the pdf (0 for a failed sample).
@@ -112,7 +119,7 @@ public:
                 Vec3 wo,
                 bool entering);
     /// The same BSDF, with the material's constants computed beforehand (`constants` must be
-    /// BsdfConstants::compute(material)).
+    /// BsdfConstants::compute(material) or BsdfConstants::compute(material, &tables)).
     SurfaceBsdf(const Material& material,
                 const AlbedoTables& tables,
                 const BsdfConstants& constants,

@@ -32,7 +32,7 @@ void expect_same(Rgb a, Rgb b, const char* what, int material) {
 TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
     const float levels[] = {0.0f, 1e-4f, 0.5f, 1.0f, std::numeric_limits<float>::quiet_NaN()};
     Rng rng(11, 0, 0);
-    int present = 0, pruned = 0;
+    int present = 0, pruned = 0, flat = 0;
     for (int i = 0; i < 400; ++i) {
         // NaN rarely, so that most materials are ordinary ones.
         auto pick = [&] {
@@ -40,7 +40,8 @@ TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
         };
         const Material m = testing::random_material(rng, pick);
         const AlbedoTables tables = AlbedoTables::compute(m);
-        const BsdfConstants constants = BsdfConstants::compute(m);
+        const BsdfConstants constants = BsdfConstants::compute(m, &tables);
+        flat += constants.flat_albedo ? 1 : 0;
         for (int k = 0; k < kLobeCount; ++k) {
             (constants.present[k] ? present : pruned) += 1;
         }
@@ -77,6 +78,28 @@ TEST(BsdfConstantsTest, PrunedConstructorGivesTheReferenceBits) {
     }
     EXPECT_GT(present, 500);
     EXPECT_GT(pruned, 500);  // the pruning has something to skip
+    EXPECT_GT(flat, 5);      // and so do the skipped albedo lookups
+}
+
+// Which materials skip the albedo lookups: only those whose layers above the base scale
+// nothing (the Lambertian and plain metal or glass ones), never without the tables.
+TEST(BsdfConstantsTest, FlatAlbedoOnlyWhereNoLayerScales) {
+    Material lambert = testing::diffuse(0.5f);
+    const AlbedoTables lambert_tables = AlbedoTables::compute(lambert);
+    EXPECT_TRUE(BsdfConstants::compute(lambert, &lambert_tables).flat_albedo);
+    EXPECT_FALSE(BsdfConstants::compute(lambert).flat_albedo);
+    Material plastic = lambert;
+    plastic.specular = 1;  // a dielectric specular layer: its tables are not zero
+    const AlbedoTables plastic_tables = AlbedoTables::compute(plastic);
+    EXPECT_FALSE(BsdfConstants::compute(plastic, &plastic_tables).flat_albedo);
+    Material coated = lambert;
+    coated.clearcoat = 0.5f;
+    const AlbedoTables coated_tables = AlbedoTables::compute(coated);
+    EXPECT_FALSE(BsdfConstants::compute(coated, &coated_tables).flat_albedo);
+    Material velvet = lambert;
+    velvet.sheen_color = Rgb(0.2f);
+    const AlbedoTables velvet_tables = AlbedoTables::compute(velvet);
+    EXPECT_FALSE(BsdfConstants::compute(velvet, &velvet_tables).flat_albedo);
 }
 
 // A Lambertian material has one lobe, whose probability the pruned constructor sets without
@@ -91,7 +114,7 @@ TEST(BsdfConstantsTest, OneLobeProbabilityMatchesTheDivision) {
         m.specular = 0;
         m.roughness = 1;
         const AlbedoTables tables = AlbedoTables::compute(m);
-        const BsdfConstants constants = BsdfConstants::compute(m);
+        const BsdfConstants constants = BsdfConstants::compute(m, &tables);
         if (constants.present_count != 1) {
             continue;  // black or negative: no lobe at all
         }
