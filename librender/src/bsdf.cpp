@@ -253,6 +253,7 @@ SurfaceBsdf::SurfaceBsdf(const Material& material,
       m_wo(Vec3{wo.x, wo.y, std::max(wo.z, 1e-6f)}),
       m_eta(entering ? k.eta_entering : k.eta_leaving),
       m_alpha(material.roughness * material.roughness),
+      m_diffuse_transmission(k.diffuse_transmission),
       m_sheen_normalisation(1.0f),
       m_delta(k.delta),
       m_lobes(k.present_lobes),
@@ -432,15 +433,15 @@ Rgb SurfaceBsdf::eval_transmission(Vec3 wi) const {
     return m_base * (scale * f / (m_eta * m_eta));
 }
 
-Rgb SurfaceBsdf::eval(LobeKind lobe, Vec3 wi) const {
-    if (m_probability[int(lobe)] <= 0 || m_delta[int(lobe)]) {
+Rgb SurfaceBsdf::eval_other(LobeKind lobe, Vec3 wi) const {
+    if (lobe_absent(lobe)) {
         return {};
     }
     const Material& m = m_material;
-    const float dt = std::clamp(m.diffuse_transmission, 0.0f, 1.0f);
+    const float dt = m_diffuse_transmission;
     switch (lobe) {
         case LobeKind::Diffuse:
-            return wi.z > 0 ? m_base * (m_diffuse_part * (1 - dt) * kInvPi) : Rgb{};
+            return eval_diffuse(wi);
         case LobeKind::DiffuseTransmission:
             return wi.z < 0 ? m.diffuse_transmission_color * (m_diffuse_part * dt * kInvPi) : Rgb{};
         case LobeKind::Specular:
@@ -455,12 +456,13 @@ Rgb SurfaceBsdf::eval(LobeKind lobe, Vec3 wi) const {
     return {};
 }
 
-float SurfaceBsdf::pdf(LobeKind lobe, Vec3 wi) const {
-    if (m_probability[int(lobe)] <= 0 || m_delta[int(lobe)]) {
+float SurfaceBsdf::pdf_other(LobeKind lobe, Vec3 wi) const {
+    if (lobe_absent(lobe)) {
         return 0;
     }
     switch (lobe) {
         case LobeKind::Diffuse:
+            return pdf_diffuse(wi);
         case LobeKind::Sheen:
             return wi.z > 0 ? wi.z * kInvPi : 0.0f;
         case LobeKind::DiffuseTransmission:
@@ -502,7 +504,26 @@ float SurfaceBsdf::pdf(LobeKind lobe, Vec3 wi) const {
     return 0;
 }
 
+LobeSample SurfaceBsdf::sample_diffuse(float u1, float u2) const {
+    // sample() below for the diffuse lobe, with pdf() and eval() folded in: where the density
+    // is positive, the lobe is present and wi.z > 0, so |wi.z| is wi.z.
+    LobeSample s;
+    const Vec3 wi = sample_cosine_hemisphere(u1, u2);
+    s.wi = wi;
+    const float pdf_wi = pdf_diffuse(wi);
+    if (pdf_wi <= 0) {
+        return s;
+    }
+    s.pdf = pdf_wi;
+    s.weight = m_base * (m_diffuse_part * (1 - m_diffuse_transmission) * kInvPi)
+               * (std::abs(wi.z) / pdf_wi);
+    return s;
+}
+
 LobeSample SurfaceBsdf::sample(LobeKind lobe, float u1, float u2) const {
+    if (lobe == LobeKind::Diffuse) {
+        return sample_diffuse(u1, u2);  // never delta
+    }
     LobeSample s;
     const Material& m = m_material;
     if (m_delta[int(lobe)]) {

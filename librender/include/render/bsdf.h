@@ -139,13 +139,33 @@ public:
     LobeKind lobe(int j) const { return LobeKind(m_lobes[std::size_t(j)]); }
 
     /// f of one lobe (no cosine); 0 for delta lobes.
-    Rgb eval(LobeKind lobe, Vec3 wi) const;
+    Rgb eval(LobeKind lobe, Vec3 wi) const {
+        // The diffuse lobe, the one nearly every hit evaluates, inline; the others out of line.
+        return lobe == LobeKind::Diffuse ? eval_diffuse(wi) : eval_other(lobe, wi);
+    }
     /// Solid-angle density of sampling wi from this lobe (not including lobe_probability).
-    float pdf(LobeKind lobe, Vec3 wi) const;
+    float pdf(LobeKind lobe, Vec3 wi) const {
+        return lobe == LobeKind::Diffuse ? pdf_diffuse(wi) : pdf_other(lobe, wi);
+    }
     /// Samples one lobe. For delta lobes pdf is 1 and weight the reflectance.
     LobeSample sample(LobeKind lobe, float u1, float u2) const;
 
 private:
+    bool lobe_absent(LobeKind lobe) const {
+        return m_probability[int(lobe)] <= 0 || m_delta[int(lobe)];
+    }
+    Rgb eval_diffuse(Vec3 wi) const {
+        if (lobe_absent(LobeKind::Diffuse) || !(wi.z > 0)) {
+            return {};
+        }
+        return m_base * (m_diffuse_part * (1 - m_diffuse_transmission) * kInvPi);
+    }
+    float pdf_diffuse(Vec3 wi) const {
+        return lobe_absent(LobeKind::Diffuse) || !(wi.z > 0) ? 0.0f : wi.z * kInvPi;
+    }
+    LobeSample sample_diffuse(float u1, float u2) const;
+    Rgb eval_other(LobeKind lobe, Vec3 wi) const;
+    float pdf_other(LobeKind lobe, Vec3 wi) const;
     Rgb eval_specular(Vec3 wi) const;
     Rgb eval_transmission(Vec3 wi) const;
     Rgb eval_coat(Vec3 wi) const;
@@ -162,6 +182,7 @@ private:
     float m_scale_below_sheen;     ///< the above times 1 - max(sheen) * E_sheen(cos_o)
     float m_scale_below_specular;  ///< 1 - E_specular(cos_o), for the diffuse lobes
     float m_diffuse_part;          ///< what the layers above leave the two diffuse lobes
+    float m_diffuse_transmission;  ///< the material's factor clamped to [0, 1]
     /// 1 / max(1, E_sheen(cos_o)): Charlie sheen with Ashikhmin's visibility returns more than
     /// it receives near grazing (E about 1.4 at sheen roughness 0.3), scaled down to 1 there.
     float m_sheen_normalisation;
