@@ -86,6 +86,32 @@ constexpr std::uint32_t sobol_dimension_1_reversed(std::uint32_t index) {
            ^ kSobolDimension1.byte[2][(index >> 16) & 0xffu];
 }
 
+/// Each byte's bits reversed.
+struct ReverseByteTable {
+    std::uint8_t byte[256] = {};
+    constexpr ReverseByteTable() {
+        for (std::uint32_t i = 0; i < 256; ++i) {
+            byte[i] = std::uint8_t(reverse_bits(i) >> 24);
+        }
+    }
+};
+inline constexpr ReverseByteTable kReverseByte{};
+
+/// reverse_bits(x) >> 8: the 24 bits to_unit() keeps of a reversal, which come from x's low
+/// three bytes only. Three table reads in place of the five-step swap of reverse_bits().
+constexpr std::uint32_t reverse_low_24(std::uint32_t x) {
+    return (std::uint32_t(kReverseByte.byte[x & 0xffu]) << 16)
+           | (std::uint32_t(kReverseByte.byte[(x >> 8) & 0xffu]) << 8)
+           | std::uint32_t(kReverseByte.byte[(x >> 16) & 0xffu]);
+}
+
+/// reverse_bits(x) & 0xffffff: the low 24 bits of a reversal, from x's high three bytes.
+constexpr std::uint32_t reverse_high_24(std::uint32_t x) {
+    return std::uint32_t(kReverseByte.byte[x >> 24])
+           | (std::uint32_t(kReverseByte.byte[(x >> 16) & 0xffu]) << 8)
+           | (std::uint32_t(kReverseByte.byte[(x >> 8) & 0xffu]) << 16);
+}
+
 constexpr std::uint32_t hash32(std::uint64_t x) {
     return std::uint32_t(mix64(x) >> 32);
 }
@@ -119,7 +145,7 @@ public:
         const std::uint32_t seed = next_dimension_seed();
         const std::uint32_t index = shuffled_index(seed);
         // The Owen scramble of reverse_bits(index) is reverse(laine_karras(reverse(reverse(index)))).
-        return to_unit(reverse_bits(laine_karras(index, seed ^ 0xa511e9b3u)));
+        return unit_of_reversal(laine_karras(index, seed ^ 0xa511e9b3u));
     }
 
     /// The next dimension, a point in [0, 1)^2.
@@ -131,9 +157,9 @@ public:
         using namespace sobol_detail;
         const std::uint32_t seed = next_dimension_seed();
         const std::uint32_t index = shuffled_index(seed);
-        return {to_unit(reverse_bits(laine_karras(index, seed ^ 0xa511e9b3u))),
-                to_unit(reverse_bits(
-                    laine_karras(sobol_dimension_1_reversed(index), seed ^ 0x63d83595u)))};
+        return {
+            unit_of_reversal(laine_karras(index, seed ^ 0xa511e9b3u)),
+            unit_of_reversal(laine_karras(sobol_dimension_1_reversed(index), seed ^ 0x63d83595u))};
     }
 
     /// The dimensions drawn after this call are independent numbers, the first ones of this
@@ -142,10 +168,23 @@ public:
     void continue_independent() { m_kind = SamplerKind::Independent; }
 
 private:
+    // Only 24 bits of each value reach a sample: to_unit() keeps the top 24 bits of a
+    // reversal, i.e. bits 0-23 of the scrambled value before it; laine_karras() computes bit k
+    // from bits 0..k of its input, so those need bits 0-23 of the (shuffled) index only, and
+    // sobol_dimension_1_reversed() reads no more either. So the index is kept to its low 24 bits
+    // and each reversal computes only the 24 bits used: the same numbers, bit for bit, as with
+    // full 32-bit reversals (sampler_test checks).
+
     /// The sample index, Owen-scrambled as a base-2 fraction: a permutation of every aligned
     /// block of 2^m indices, different for each dimension, which decorrelates the dimensions.
+    /// Its low 24 bits (the rest is never used).
     std::uint32_t shuffled_index(std::uint32_t seed) const {
-        return sobol_detail::reverse_bits(sobol_detail::laine_karras(m_index_reversed, seed));
+        return sobol_detail::reverse_high_24(sobol_detail::laine_karras(m_index_reversed, seed));
+    }
+
+    /// to_unit(reverse_bits(x)).
+    static float unit_of_reversal(std::uint32_t x) {
+        return float(sobol_detail::reverse_low_24(x)) * 0x1p-24f;
     }
 
     std::uint32_t next_dimension_seed() {

@@ -66,6 +66,63 @@ bool is_stratified(const std::vector<float>& numbers, int m) {
     return true;
 }
 
+// The sampler's Sobol numbers, computed as the definition says: full 32-bit reversals
+// throughout (the sampler computes only the 24 bits of each that reach a number).
+struct ReferenceSobol {
+    std::uint32_t index_reversed;
+    std::uint64_t pixel_key;
+    std::uint32_t dimension = 0;
+
+    ReferenceSobol(std::uint64_t seed, std::uint64_t pixel, std::uint64_t sample)
+        : index_reversed(sobol_detail::reverse_bits(std::uint32_t(sample))),
+          pixel_key(mix64(seed ^ mix64(pixel * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull))) {}
+
+    std::uint32_t next_seed() {
+        return sobol_detail::hash32(pixel_key + 0xd1b54a32d192ed03ull * ++dimension);
+    }
+    std::uint32_t index(std::uint32_t seed) const {
+        using namespace sobol_detail;
+        return reverse_bits(laine_karras(index_reversed, seed));
+    }
+    float next_1d() {
+        using namespace sobol_detail;
+        const std::uint32_t seed = next_seed();
+        return to_unit(reverse_bits(laine_karras(index(seed), seed ^ 0xa511e9b3u)));
+    }
+    Sample2 next_2d() {
+        using namespace sobol_detail;
+        const std::uint32_t seed = next_seed();
+        const std::uint32_t i = index(seed);
+        return {
+            to_unit(reverse_bits(laine_karras(i, seed ^ 0xa511e9b3u))),
+            to_unit(reverse_bits(laine_karras(sobol_dimension_1_reversed(i), seed ^ 0x63d83595u)))};
+    }
+};
+
+TEST(SamplerTest, SobolNumbersAreThoseOfFullReversals) {
+    int compared = 0;
+    for (std::uint64_t seed : {0ull, 7ull, 0xfedcba9876543210ull}) {
+        for (std::uint64_t pixel : {0ull, 1ull, 65535ull, 123456789ull}) {
+            // Sample indices past 2^24 too: their high bits reach the numbers through the
+            // index's reversal.
+            for (std::uint64_t sample : {0ull, 1ull, 2ull, 3ull, 255ull, 256ull, 65537ull,
+                                         16777215ull, 16777216ull, 0x9abcdefull, 0xffffffffull}) {
+                Sampler sampler(SamplerKind::Sobol, seed, pixel, sample);
+                ReferenceSobol reference(seed, pixel, sample);
+                for (int d = 0; d < 8; ++d) {
+                    const Sample2 a = sampler.next_2d(), b = reference.next_2d();
+                    EXPECT_EQ(a.u, b.u) << "sample " << sample << ", dimension " << d;
+                    EXPECT_EQ(a.v, b.v) << "sample " << sample << ", dimension " << d;
+                    EXPECT_EQ(sampler.next_1d(), reference.next_1d())
+                        << "sample " << sample << ", dimension " << d;
+                    ++compared;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(compared, 3 * 4 * 11 * 8);
+}
+
 TEST(SamplerTest, EveryDimensionIsStratifiedOverPowerOfTwoBlocks) {
     for (int m : {2, 4, 6, 8, 10}) {
         for (std::uint64_t pixel : {0ull, 1ull, 12345ull}) {
