@@ -58,6 +58,10 @@ LightSampler::LightSampler(const Scene& scene, const EventTable& events)
             const Vec3 ng = cross(p1 - p0, p2 - p0);
             lt.n = normalize(ng);
             lt.area = 0.5f * length(ng);
+            lt.emission = material.emission;
+            lt.textured = material.emissive_texture >= 0;
+            lt.double_sided = material.double_sided;
+            lt.kind = events.emission(i);
             m_triangles.push_back(lt);
             weights.push_back(lt.area * material.emission.luminance());
         }
@@ -83,6 +87,10 @@ LightSampler::LightSampler(const Scene& scene, const EventTable& events)
     }
     m_choices = int(scene.lights.size()) + (m_has_area ? 1 : 0) + (m_has_environment ? 1 : 0);
     m_choice_probability = m_choices > 0 ? 1.0f / float(m_choices) : 0.0f;
+    for (std::size_t t = 0; t < m_triangles.size(); ++t) {
+        m_triangles[t].pdf_area =
+            m_choice_probability * m_triangle_choice.probability(t) / m_triangles[t].area;
+    }
 }
 
 Rgb LightSampler::emitted(std::size_t mesh, float u, float v, bool front) const {
@@ -136,9 +144,8 @@ float LightSampler::pdf_area_light(
     if (area <= 0 || cos_light <= 0) {
         return 0;
     }
-    const float choice = m_choice_probability;
-    const float p_triangle = m_triangle_choice.probability(m_triangle_index[mesh] + triangle);
-    return choice * p_triangle / area * d2 / cos_light;
+    // pdf_area is choice * p_triangle / area, evaluated once per triangle in this order.
+    return m_triangles[m_triangle_index[mesh] + triangle].pdf_area * d2 / cos_light;
 }
 
 bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSample& out) const {
@@ -180,8 +187,6 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
             std::clamp(u_choice * float(m_choices) - float(punctual), 0.0f, 0.99999994f);
         const std::size_t index = m_triangle_choice.sample(u_triangle, p_triangle);
         const LightTriangle& lt = m_triangles[index];
-        const std::uint32_t mesh_index = lt.mesh, triangle = lt.triangle;
-        const Mesh& mesh = m_scene.meshes[mesh_index];
         float b1 = 0, b2 = 0;
         sample_triangle(u1, u2, b1, b2);
         const float b0 = 1 - b1 - b2;
@@ -198,21 +203,27 @@ bool LightSampler::sample(Vec3 p, float u_choice, float u1, float u2, LightSampl
         if (cos_light == 0) {
             return false;
         }
-        // The uvs only matter to an emissive texture: without one, emitted() ignores them (and
-        // their index and uv loads were cache misses at every light sample).
-        float u = 0, v = 0;
-        if (!mesh.uvs.empty()
-            && m_scene.materials[std::size_t(mesh.material)].emissive_texture >= 0) {
-            const std::uint32_t i0 = mesh.indices[3 * triangle],
-                                i1 = mesh.indices[3 * triangle + 1],
-                                i2 = mesh.indices[3 * triangle + 2];
-            u = mesh.uvs[2 * i0] * b0 + mesh.uvs[2 * i1] * b1 + mesh.uvs[2 * i2] * b2;
-            v = mesh.uvs[2 * i0 + 1] * b0 + mesh.uvs[2 * i1 + 1] * b1 + mesh.uvs[2 * i2 + 1] * b2;
+        // What emitted() would return, from the triangle's copy of its material's emission: the
+        // mesh and material are read (and the uvs interpolated) only for an emissive texture.
+        if (!lt.textured) {
+            out.radiance = cos_light > 0 || lt.double_sided ? lt.emission : Rgb{};
+        } else {
+            const Mesh& mesh = m_scene.meshes[lt.mesh];
+            float u = 0, v = 0;
+            if (!mesh.uvs.empty()) {
+                const std::uint32_t i0 = mesh.indices[3 * lt.triangle],
+                                    i1 = mesh.indices[3 * lt.triangle + 1],
+                                    i2 = mesh.indices[3 * lt.triangle + 2];
+                u = mesh.uvs[2 * i0] * b0 + mesh.uvs[2 * i1] * b1 + mesh.uvs[2 * i2] * b2;
+                v = mesh.uvs[2 * i0 + 1] * b0 + mesh.uvs[2 * i1 + 1] * b1
+                    + mesh.uvs[2 * i2 + 1] * b2;
+            }
+            out.radiance = emitted(lt.mesh, u, v, cos_light > 0);
         }
-        out.radiance = emitted(mesh_index, u, v, cos_light > 0);
-        out.pdf = p_choice * p_triangle / area * d2 / std::abs(cos_light);
+        // lt.pdf_area is p_choice * p_triangle / area, the same bits as evaluated here.
+        out.pdf = lt.pdf_area * d2 / std::abs(cos_light);
         out.delta = false;
-        out.kind = m_events.emission(mesh_index);
+        out.kind = lt.kind;
         return !out.radiance.is_black();
     }
 

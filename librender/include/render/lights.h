@@ -56,6 +56,13 @@ private:
         Vec3 p0, p1, p2;
         Vec3 n;          ///< unit geometric normal
         float area = 0;  ///< 0.5 * length(cross(p1 - p0, p2 - p0))
+        /// choice probability * triangle probability / area: the area density of sampling a
+        /// point here, computed in the order the per-sample expression used.
+        float pdf_area = 0;
+        Rgb emission;                 ///< the material's, when it has no emissive texture
+        bool textured = false;        ///< an emissive texture: emitted() at the point's uvs
+        bool double_sided = false;    ///< emits from the back face too
+        EventTable::KindId kind = 0;  ///< the mesh's emission kind
     };
     std::vector<LightTriangle> m_triangles;
     Distribution1D m_triangle_choice;           ///< over m_triangles, by area * luminance
