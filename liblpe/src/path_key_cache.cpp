@@ -37,33 +37,6 @@ void PathLogTile::add_alpha(int x, int y, float coverage) {
     alpha[std::size_t(y - y0) * std::size_t(x1 - x0) + std::size_t(x - x0)] += coverage;
 }
 
-PathKeyCache::StepTable::StepTable() : m_slots(256, Step{kEmpty, 0, 0, 0}) {}
-
-PathKeyCache::Step& PathKeyCache::StepTable::insert(std::uint64_t key, std::uint32_t value) {
-    if (2 * (m_size + 1) > m_slots.size()) {
-        grow();
-    }
-    const std::size_t mask = m_slots.size() - 1;
-    std::size_t i = home(key, mask);
-    while (m_slots[i].key != kEmpty) {
-        i = (i + 1) & mask;
-    }
-    m_slots[i] = Step{key, value, 0, 0};
-    ++m_size;
-    return m_slots[i];
-}
-
-void PathKeyCache::StepTable::grow() {
-    std::vector<Step> slots(2 * m_slots.size(), Step{kEmpty, 0, 0, 0});
-    std::swap(slots, m_slots);
-    m_size = 0;
-    for (const Step& slot : slots) {
-        if (slot.key != kEmpty) {
-            insert(slot.key, slot.value) = slot;
-        }
-    }
-}
-
 PathKeyCache::PathKeyCache(int k)
     : m_k(std::max(k, 0)), m_prefix_at{0}, m_prefix_ids(256, {0, kNoPrefix}), m_key_at{0} {
     intern({0, 0, 0, 0});  // kCameraPrefix: no scattering vertex, no middle, no last vertex
@@ -96,6 +69,7 @@ PathKeyCache::Prefix PathKeyCache::intern(const std::vector<KindId>& words) {
         if (slot.second == kNoPrefix) {
             LPE_CHECK(count < kNoPrefix - 1);  // ids must fit the maps' 64-bit keys
             slot = {tag, Prefix(count)};
+            m_nodes.emplace_back();
             m_prefix_words.insert(m_prefix_words.end(), words.begin(), words.end());
             m_prefix_at.push_back(std::uint32_t(m_prefix_words.size()));
             LPE_CHECK(m_prefix_at.back() == m_prefix_words.size());
@@ -150,19 +124,43 @@ PathKeyCache::Prefix PathKeyCache::extend_new(Prefix prefix, KindId kind) {
         out.insert(out.end(), {KindId(length + 1), KindId(kind + 1)});
     }
     const Prefix id = intern(out);
-    m_steps.insert(step_key(prefix, kind, false), id);
+    add_step(prefix, kind, false, id);
     return id;
 }
 
-PathKeyCache::Step& PathKeyCache::key_new(Prefix prefix, KindId emitter) {
+void PathKeyCache::add_step(Prefix prefix, KindId kind, bool emitter, std::uint32_t value) {
+    Node* node = &m_nodes[prefix];
+    while (node->next != 0) {
+        node = &m_overflow[node->next - 1];
+    }
+    if (node->count == kNodeSteps) {
+        LPE_CHECK(m_overflow.size() < ~std::uint32_t(0));
+        m_overflow.emplace_back();  // may move the overflow nodes: find the chain's end again
+        const auto next = std::uint32_t(m_overflow.size());
+        node = &m_nodes[prefix];
+        while (node->next != 0) {
+            node = &m_overflow[node->next - 1];
+        }
+        node->next = next;
+        node = &m_overflow.back();
+    }
+    node->kinds[node->count] = kind;
+    node->values[node->count] = value;
+    node->emitters |= std::uint8_t(unsigned(emitter) << node->count);
+    ++node->count;
+}
+
+std::uint32_t PathKeyCache::key_new(Prefix prefix, KindId emitter) {
     const auto id = std::uint32_t(key_count());
     for (std::uint32_t i = m_prefix_at[prefix]; i < m_prefix_at[prefix + 1]; ++i) {
         put16(m_key_bytes, m_prefix_words[i]);
     }
     put16(m_key_bytes, emitter);
     m_key_at.push_back(std::uint32_t(m_key_bytes.size()));
-    LPE_CHECK(m_key_at.back() == m_key_bytes.size() && id < kNoPrefix);
-    return m_steps.insert(step_key(prefix, emitter, true), id);
+    LPE_CHECK(m_key_at.back() == m_key_bytes.size() && id < ~std::uint32_t(0));
+    m_keys.emplace_back();
+    add_step(prefix, emitter, true, id);
+    return id;
 }
 
 void PathKeyCache::begin(PathLogTile& tile) {
@@ -170,15 +168,16 @@ void PathKeyCache::begin(PathLogTile& tile) {
     tile.cache = this;
     tile.entries.reserve(m_previous_entries + m_previous_entries / 8);
     tile.keys.reserve(m_previous_keys + m_previous_keys / 8);
-    // A stamp per pixel of the tile, and one to spare; restart them all before they wrap.
-    if (std::uint64_t(m_pixel_stamp) + tile.pixel_count() + 2 > ~std::uint32_t(0)) {
-        for (Step& step : m_steps.slots()) {
-            step.pixel = 0;
+    // A new tile number; restart them before they wrap, so that no key seems listed.
+    if (m_tile_number == ~std::uint32_t(0)) {
+        for (KeyState& key : m_keys) {
+            key.tile = 0;
         }
-        m_pixel_stamp = 0;
+        m_tile_number = 0;
     }
-    m_tile_first_stamp = ++m_pixel_stamp;  // pixel 0's; every key's slot is now stale
+    ++m_tile_number;
     m_current_pixel = 0;
+    m_pixel_first_entry = 0;
 }
 
 void PathKeyCache::start_pixel(std::size_t pixel) {
@@ -188,7 +187,7 @@ void PathKeyCache::start_pixel(std::size_t pixel) {
         m_tile->pixel_begin[p] = m_tile->entries.size();
     }
     m_current_pixel = pixel;
-    ++m_pixel_stamp;
+    m_pixel_first_entry = std::uint32_t(m_tile->entries.size());
 }
 
 void PathKeyCache::add(
@@ -199,27 +198,28 @@ void PathKeyCache::add(
     if (pixel != m_current_pixel) {
         start_pixel(pixel);
     }
-    // The key is (the prefix extended by the lobe, the emitter): two probes, usually of one
-    // or two cache lines, since a path's steps at a vertex sit together (see StepTable).
+    // The key is (the prefix extended by the lobe, the emitter): two node scans, the first of
+    // a line the path has just used.
     if (scatter != kNoKind) {
         prefix = extend(prefix, scatter);
     }
-    Step* key = m_steps.find(step_key(prefix, emitter, true));
-    if (key == nullptr) {
-        key = &key_new(prefix, emitter);
-    }
-    if (key->pixel != m_pixel_stamp) {
-        if (key->pixel < m_tile_first_stamp) {
-            tile.keys.push_back(key->value);  // the key's first entry in this tile
-        }
-        LPE_CHECK(tile.entries.size() < ~std::uint32_t(0));
-        key->pixel = m_pixel_stamp;
-        key->entry = std::uint32_t(tile.entries.size());
-        tile.entries.emplace_back(key->value, value);
+    const std::uint32_t* found = find_step(prefix, emitter, true);
+    const std::uint32_t id = found != nullptr ? *found : key_new(prefix, emitter);
+    KeyState& key = m_keys[id];
+    if (key.tile == m_tile_number && key.entry >= m_pixel_first_entry) {
+        // The key's entry in this pixel: entries only grow within a tile, so one at or past
+        // the pixel's first is this pixel's.
+        LogValue& sum = tile.entries[key.entry].second;
+        sum.r += value.r, sum.g += value.g, sum.b += value.b;
         return;
     }
-    LogValue& sum = tile.entries[key->entry].second;
-    sum.r += value.r, sum.g += value.g, sum.b += value.b;
+    if (key.tile != m_tile_number) {
+        key.tile = m_tile_number;
+        tile.keys.push_back(id);  // the key's first entry in this tile
+    }
+    LPE_CHECK(tile.entries.size() < ~std::uint32_t(0));
+    key.entry = std::uint32_t(tile.entries.size());
+    tile.entries.emplace_back(id, value);
 }
 
 void PathKeyCache::add(

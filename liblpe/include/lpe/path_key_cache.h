@@ -62,10 +62,10 @@ public:
     /// together, pixels in row order (as the renderer traces them).
     void begin(PathLogTile& tile);
     /// The prefix of the path that adds the scattering vertex `kind` to `prefix`. Inline: the
-    /// renderer calls it at every vertex, and a known step is one probe.
+    /// renderer calls it at every vertex, and a known step is a scan of the prefix's node.
     Prefix extend(Prefix prefix, KindId kind) {
-        const Step* step = m_steps.find(step_key(prefix, kind, false));
-        return step != nullptr ? step->value : extend_new(prefix, kind);
+        const std::uint32_t* next = find_step(prefix, kind, false);
+        return next != nullptr ? *next : extend_new(prefix, kind);
     }
     /// Adds a contribution of pixel (x, y) of the tile: the path `prefix`, then `scatter` (the
     /// lobe of a light sample; kNoKind for none), then `emitter`.
@@ -83,61 +83,46 @@ public:
     }
 
 private:
-    // What the cache knows of one (prefix, kind): for a scattering kind, the prefix the path
-    // extends to; for an emitter, the key (prefix, emitter), and where that key sits in the
-    // tile being filled.
-    struct Step {
-        std::uint64_t key;    ///< step_key(); kEmpty where the slot is free
-        std::uint32_t value;  ///< the next prefix, or the key's id
-        std::uint32_t pixel;  ///< a key's: a stamp of m_pixel_stamp's; 0: none yet
-        std::uint32_t entry;  ///< a key's: its entry in the tile, when `pixel` is current
+    // What the cache knows of a prefix's steps: for a scattering kind, the prefix the path
+    // extends to; for an emitter, the key (prefix, emitter). Prefix p's steps are in node p
+    // and, past kNodeSteps, in overflow nodes chained from it, in the order learned (so a
+    // short prefix's common steps come first). Indexed by the prefix id, one 64-byte line:
+    // what a path looks up at a vertex is one line, found without hashing. (A hash table of
+    // steps, even one placing a prefix's steps together, probed 3 slots per lookup and missed
+    // the cache more.)
+    static constexpr int kNodeSteps = 8;
+    struct alignas(64) Node {
+        KindId kinds[kNodeSteps];
+        std::uint32_t values[kNodeSteps];  ///< the next prefix, or the key's id
+        std::uint32_t next = 0;            ///< 1 + the overflow node's index; 0: none
+        std::uint8_t count = 0;
+        std::uint8_t emitters = 0;  ///< bit i: step i is an emitter's (values[i] a key id)
     };
-    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);  ///< no step key is all ones
+    // A key's state in the tile being filled.
+    struct KeyState {
+        std::uint32_t tile = 0;   ///< the number of the last tile that listed the key
+        std::uint32_t entry = 0;  ///< its entry in that tile (the latest)
+    };
 
-    // An open-addressing table of steps, linear probing, at most half full. Steps of one prefix
-    // have their home slots within 8 of each other, so the steps a path takes at a vertex (the
-    // lobes it extends by, the emitters it reaches there) usually share a cache line or two:
-    // the table outgrows the L2 cache, and one probe per vertex and per contribution made
-    // these probes the log's largest cost.
-    class StepTable {
-    public:
-        StepTable();
-        Step* find(std::uint64_t key) {
-            const std::size_t mask = m_slots.size() - 1;
-            for (std::size_t i = home(key, mask);; i = (i + 1) & mask) {
-                Step& slot = m_slots[i];
-                if (slot.key == key) {
-                    return &slot;
-                }
-                if (slot.key == kEmpty) {
-                    return nullptr;
+    const std::uint32_t* find_step(Prefix prefix, KindId kind, bool emitter) const {
+        const Node* node = &m_nodes[prefix];
+        const unsigned want = emitter ? 1u : 0u;
+        for (;;) {
+            for (int i = 0; i < node->count; ++i) {
+                if (node->kinds[i] == kind && ((node->emitters >> i) & 1u) == want) {
+                    return &node->values[i];
                 }
             }
+            if (node->next == 0) {
+                return nullptr;
+            }
+            node = &m_overflow[node->next - 1];
         }
-        /// Adds an absent key; the reference is valid until the next insert().
-        Step& insert(std::uint64_t key, std::uint32_t value);
-        std::vector<Step>& slots() { return m_slots; }
-
-    private:
-        static std::size_t home(std::uint64_t key, std::size_t mask) {
-            // Fibonacci hashing of the prefix, plus the kind's low three bits.
-            return std::size_t((((key >> 17) * 0x9e3779b97f4a7c15ull) >> 32) + (key & 7)) & mask;
-        }
-        void grow();
-        std::vector<Step> m_slots;  ///< never empty, a power of two
-        std::size_t m_size = 0;
-    };
-
-    // The steps' keys: the prefix, whether the kind is an emitter (so that a scattering kind
-    // and an emitter kind with the same id, which no kind table has, still differ), the kind.
-    // Prefix ids stay below 2^32 - 1, so no key is all ones.
-    static std::uint64_t step_key(Prefix prefix, KindId kind, bool emitter) {
-        return (std::uint64_t(prefix) << 17) | (std::uint64_t(emitter) << 16) | kind;
     }
-
+    void add_step(Prefix prefix, KindId kind, bool emitter, std::uint32_t value);
     Prefix extend_new(Prefix prefix, KindId kind);
     Prefix intern(const std::vector<KindId>& words);
-    Step& key_new(Prefix prefix, KindId emitter);
+    std::uint32_t key_new(Prefix prefix, KindId emitter);
     void start_pixel(std::size_t pixel);
 
     int m_k;
@@ -151,13 +136,15 @@ private:
     // Keys: their encodings back to back, key k's at [m_key_at[k], m_key_at[k + 1]).
     std::string m_key_bytes;
     std::vector<std::uint32_t> m_key_at;
-    StepTable m_steps;
+    std::vector<Node> m_nodes;     ///< per prefix id
+    std::vector<Node> m_overflow;  ///< further steps of prefixes with many
+    std::vector<KeyState> m_keys;  ///< per key id
     PathLogTile* m_tile = nullptr;
     std::size_t m_current_pixel = 0;
-    // Each pixel a tile starts gets a new stamp, never reused (until they wrap, when every slot
-    // is cleared): a key whose slot has a stamp below the tile's first has no entry in the tile.
-    std::uint32_t m_pixel_stamp = 0;
-    std::uint32_t m_tile_first_stamp = 0;
+    std::uint32_t m_pixel_first_entry = 0;  ///< the current pixel's first entry in the tile
+    // Each tile begin() starts gets a new number, never 0 (restarted before they wrap): a key
+    // whose state has another number has no entry in the tile yet.
+    std::uint32_t m_tile_number = 0;
     // The previous tile's sizes, reserved for the next one so that its arrays grow once.
     std::size_t m_previous_entries = 0;
     std::size_t m_previous_keys = 0;
