@@ -1,6 +1,8 @@
 // GGX evaluation and visible-normal sampling; dielectric Fresnel and refraction.
 #include "render/microfacet.h"
 
+#include "render/sampling.h"
+
 namespace lpe::render {
 
 float Ggx::d(Vec3 h) const {
@@ -39,9 +41,10 @@ Vec3 Ggx::sample_visible(Vec3 wo, float u1, float u2) const {
     const Vec3 t1 = len2 > 0 ? Vec3{-wh.y, wh.x, 0} / std::sqrt(len2) : Vec3{1, 0, 0};
     const Vec3 t2 = cross(wh, t1);
     const float r = std::sqrt(u1);
-    const float phi = 2 * kPi * u2;
-    float p1 = r * std::cos(phi);
-    float p2 = r * std::sin(phi);
+    float sin_phi = 0, cos_phi = 0;
+    sin_cos_turn(u2, sin_phi, cos_phi);  // phi = 2 pi u2
+    float p1 = r * cos_phi;
+    float p2 = r * sin_phi;
     const float s = (1 + wh.z) / 2;
     p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * p2;
     const float p3 = std::sqrt(std::max(0.0f, 1 - p1 * p1 - p2 * p2));

@@ -23,6 +23,31 @@ inline void sin_cos_quarter(float t, float& sin_t, float& cos_t) {
                               + t2 * (-1.0f / 720 + t2 * (1.0f / 40320 + t2 * (-1.0f / 3628800)))));
 }
 
+/// sin and cos of 2 pi u for u in [0, 1], from the quarter-range polynomials: u is split into
+/// the nearest quarter turn k (exactly: 4u - k is exact in float) and an angle within pi/4 of
+/// it, whose sine and cosine are swapped and negated by k. About half of sincosf's
+/// instructions, and no call.
+inline void sin_cos_turn(float u, float& sin_phi, float& cos_phi) {
+    const float quarters = 4 * u;
+    const int k = int(quarters + 0.5f);
+    float s = 0, c = 0;
+    sin_cos_quarter((quarters - float(k)) * (kPi / 2), s, c);
+    switch (k & 3) {
+        case 0:
+            sin_phi = s, cos_phi = c;
+            break;
+        case 1:
+            sin_phi = c, cos_phi = -s;
+            break;
+        case 2:
+            sin_phi = -s, cos_phi = -c;
+            break;
+        default:
+            sin_phi = -c, cos_phi = s;
+            break;
+    }
+}
+
 /// Cosine-weighted direction in the local hemisphere z > 0; pdf = cos / pi.
 inline Vec3 sample_cosine_hemisphere(float u1, float u2) {
     // Concentric mapping of the square to the disk (Shirley and Chiu), then project up. The
@@ -46,8 +71,9 @@ inline Vec3 sample_cosine_hemisphere(float u1, float u2) {
 inline Vec3 sample_uniform_sphere(float u1, float u2) {
     const float z = 1 - 2 * u1;
     const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-    const float phi = 2 * kPi * u2;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    float sin_phi = 0, cos_phi = 0;
+    sin_cos_turn(u2, sin_phi, cos_phi);
+    return {r * cos_phi, r * sin_phi, z};
 }
 
 /// Uniform point in a triangle, as barycentrics (b1, b2) of the second and third vertex.

@@ -20,6 +20,18 @@ TEST(SamplingTest, QuarterRangeSineAndCosineAreWithinFloatRounding) {
     }
 }
 
+TEST(SamplingTest, FullTurnSineAndCosineMatchTheLibrary) {
+    // Every quarter's boundaries (u = k/8 is where the nearest quarter turn changes) and 1.
+    for (int i = 0; i <= 4096; ++i) {
+        const float u = float(i) / 4096;
+        float s = 0, c = 0;
+        sin_cos_turn(u, s, c);
+        const double phi = 2 * M_PI * double(u);
+        EXPECT_NEAR(s, std::sin(phi), 2.5e-7) << u;
+        EXPECT_NEAR(c, std::cos(phi), 2.5e-7) << u;
+    }
+}
+
 TEST(SamplingTest, CosineWarpIsTheConcentricMapProjectedUp) {
     // The exact concentric map in double precision; every corner, edge and diagonal of the
     // square included (a = 0, b = 0, |a| = |b|).
