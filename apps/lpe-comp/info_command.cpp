@@ -14,6 +14,14 @@ namespace lpe::app {
 
 namespace {
 
+// Where Russian roulette started; a start past the deepest vertex is none at all.
+std::string describe_roulette(const PathLogInfo& i) {
+    if (i.roulette_start > i.max_depth) {
+        return "no Russian roulette";
+    }
+    return "Russian roulette from vertex " + std::to_string(i.roulette_start);
+}
+
 int run_info(const std::string& path, const GlobalOptions& options) {
     Expected<PathLog> log = read_path_log_shown(path, options.progress);
     if (!log) {
@@ -43,6 +51,7 @@ int run_info(const std::string& path, const GlobalOptions& options) {
                   << i.sample_begin << ", " << i.sample_end
                   << "], \"prefix_length\": " << i.prefix_length
                   << ", \"max_depth\": " << i.max_depth
+                  << ", \"roulette_start\": " << i.roulette_start
                   << ", \"integrator\": " << json_string(i.integrator)
                   << ", \"sampler\": " << json_string(i.sampler)
                   << ", \"scene\": " << json_string(i.scene)
@@ -66,7 +75,7 @@ int run_info(const std::string& path, const GlobalOptions& options) {
               << "samples:      " << i.sample_begin << ":" << i.sample_end << " (" << i.samples()
               << " per pixel)\n"
               << "settings:     " << i.integrator << ", " << i.sampler << " sampler, max depth "
-              << i.max_depth << ", seed " << i.seed << "\n"
+              << i.max_depth << ", " << describe_roulette(i) << ", seed " << i.seed << "\n"
               << "key prefix:   K = " << i.prefix_length << "\n"
               << "values:       " << describe_log_precision(i.mantissa_bits) << "\n"
               << "keys:         " << log->keys.size() << " (" << exact_keys

@@ -46,7 +46,9 @@ struct Options {
     std::string integrator = "mis";
     std::string sampler = "sobol";
     int max_depth = 8;
-    std::vector<LayerFlag> layers;  ///< --aov and --preset, in command-line order
+    int roulette_start = render::kDefaultRouletteStart;
+    bool roulette_start_given = false;  ///< on the command line, not the default
+    std::vector<LayerFlag> layers;      ///< --aov and --preset, in command-line order
     std::string aov_file;
     int threads = 0;
     std::uint64_t seed = 0;
@@ -114,6 +116,22 @@ bool resolve_settings(const Options& o, render::RenderSettings& s) {
         s.crop = {v[0], v[1], v[2], v[3]};
     }
     s.max_depth = o.max_depth;
+    // The default is clamped silently (a shallow render runs no roulette); a start past the
+    // deepest vertex given on purpose is more likely a mistake than a way to turn roulette off.
+    if (o.roulette_start < 1) {
+        return fail(
+            "--roulette-start: expected the first scattering vertex at which Russian "
+            "roulette may end a path, 1 or more, got "
+            + std::to_string(o.roulette_start));
+    }
+    if (o.roulette_start_given && o.roulette_start > o.max_depth + 1) {
+        return fail("--roulette-start: " + std::to_string(o.roulette_start)
+                    + " is past --max-depth " + std::to_string(o.max_depth)
+                    + ": no path has that many scattering vertices; expected 1 to "
+                    + std::to_string(o.max_depth) + ", or " + std::to_string(o.max_depth + 1)
+                    + " for no roulette");
+    }
+    s.roulette_start = effective_roulette_start(o.roulette_start, o.max_depth);
     s.seed = o.seed;
     if (o.log_mantissa_bits < kMinMantissaBits || o.log_mantissa_bits > kFullMantissaBits) {
         return fail("--log-mantissa-bits: expected " + std::to_string(kMinMantissaBits) + " to "
@@ -256,6 +274,7 @@ int run(const Options& o) {
                       {"lpe:integrator", render::integrator_name(settings.integrator)},
                       {"lpe:sampler", render::sampler_name(settings.sampler)},
                       {"lpe:max_depth", std::to_string(settings.max_depth)},
+                      {"lpe:roulette_start", std::to_string(settings.roulette_start)},
                       {"lpe:sample_range", std::to_string(settings.sample_begin) + ":"
                                                + std::to_string(settings.sample_end)},
                       {"lpe:seed", std::to_string(settings.seed)},
@@ -315,6 +334,12 @@ int main(int argc, char** argv) {
     app.add_option("--max-depth", o.max_depth, "Most scattering vertices on a path")
         ->check(CLI::Range(0, 256))
         ->capture_default_str();
+    CLI::Option* roulette_option =
+        app.add_option("--roulette-start", o.roulette_start,
+                       "First scattering vertex at which Russian roulette may end a path (1 to "
+                       "the max depth; max depth + 1: none). Lower: a smaller path log, more "
+                       "noise; the same expected image")
+            ->capture_default_str();
     add_layer_flags(app, o.layers, "Render-time AOV NAME=EXPR (repeatable)",
                     "Render-time AOV from a preset name (repeatable)");
     app.add_option("--aov-file", o.aov_file,
@@ -351,6 +376,7 @@ int main(int argc, char** argv) {
                   << "\n  note: run 'lpe-render --help' for usage\n";
         return kExitUsage;
     }
+    o.roulette_start_given = roulette_option->count() > 0;
     try {
         return run(o);
     } catch (const std::bad_alloc&) {

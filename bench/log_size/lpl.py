@@ -43,6 +43,7 @@ class PathLog:
     width: int = 0
     pixels: list = field(default_factory=list)  # per window pixel: (alpha, [(key, r, g, b)])
     mantissa_bits: int = 23  # INFO's mantissa_bits: the values' precision (docs/pathlog.md 3.13)
+    roulette_start: int = 5  # INFO's roulette_start (docs/pathlog.md 3.4)
 
 
 def _unzstd(frames):
@@ -208,6 +209,12 @@ def read(path, with_pixels=True):
     log = PathLog(info, kinds, keys, x1 - x0, mantissa_bits=int(info.get("mantissa_bits", "23")))
     if not 1 <= log.mantissa_bits <= 23:
         raise LogError(f"mantissa_bits {log.mantissa_bits} is not from 1 to 23")
+    # Absent: 3 in version 1 (every such log predates roulette from vertex 5), 5 in version 2;
+    # a start past the deepest vertex (no roulette) is stated as max_depth + 1.
+    depth = int(info["max_depth"])
+    log.roulette_start = int(info.get("roulette_start", min(3 if version == 1 else 5, depth + 1)))
+    if not 1 <= log.roulette_start <= depth + 1:
+        raise LogError(f"roulette_start {log.roulette_start} is not from 1 to max_depth + 1")
     total = 0
     next_row = y0
     band = _band_v1 if version == 1 else _band_v2
@@ -235,9 +242,11 @@ def _check_against_lpe_comp(comp, paths):
                                          text=True, check=True).stdout)
         counts = sorted(len(entries) for _, entries in log.pixels)
         p95 = counts[min(len(counts) - 1, len(counts) * 95 // 100)]
-        if (len(log.keys), sum(counts), p95, counts[-1], log.kinds, log.mantissa_bits) != (
+        if (len(log.keys), sum(counts), p95, counts[-1], log.kinds, log.mantissa_bits,
+                log.roulette_start) != (
                 info["keys"], info["entries"], info["entries_per_pixel"]["p95"],
-                info["entries_per_pixel"]["max"], info["kinds"], info["mantissa_bits"]):
+                info["entries_per_pixel"]["max"], info["kinds"], info["mantissa_bits"],
+                info["roulette_start"]):
             disagree.append(path)
     return disagree
 

@@ -125,6 +125,7 @@ std::vector<std::pair<std::string, std::string>> shot_fields(const PathLogInfo& 
             {"resolution", std::to_string(i.width) + "x" + std::to_string(i.height)},
             {"prefix length K", std::to_string(i.prefix_length)},
             {"max depth", std::to_string(i.max_depth)},
+            {"Russian roulette start", std::to_string(i.roulette_start)},
             {"integrator", i.integrator},
             {"sampler", i.sampler},
             {"seed", std::to_string(i.seed)},

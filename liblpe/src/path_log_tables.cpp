@@ -26,7 +26,35 @@ bool parse_int(const std::string& text, long long& out) {
     return errno == 0 && end == text.c_str() + text.size();
 }
 
+// The optional roulette_start field, or what its absence means in a log of this version: 3 in
+// version 1 (all older than the change to 5), 5 in version 2; either clamped to max_depth + 1.
+bool parse_roulette_start(const std::string& path,
+                          const std::map<std::string, std::string>& fields,
+                          int version,
+                          PathLogInfo& info,
+                          Diagnostic& error) {
+    const auto start = fields.find("roulette_start");
+    if (start == fields.end()) {
+        info.roulette_start = roulette_start_when_unstated(version, info.max_depth);
+        return true;
+    }
+    long long value = 0;
+    if (!parse_int(start->second, value) || value < 1 || value > (long long)(info.max_depth) + 1) {
+        error = log_error(path, "corrupt: the header field 'roulette_start' is '" + start->second
+                                    + "', not a scattering vertex from 1 to max_depth + 1 ("
+                                    + std::to_string((long long)(info.max_depth) + 1) + ")");
+        return false;
+    }
+    info.roulette_start = int(value);
+    return true;
+}
+
 }  // namespace
+
+int roulette_start_when_unstated(int version, int max_depth) {
+    return effective_roulette_start(version == 1 ? kVersion1RouletteStart : kUnstatedRouletteStart,
+                                    max_depth);
+}
 
 std::string info_payload(const PathLogInfo& i, int version) {
     std::ostringstream out;
@@ -42,6 +70,11 @@ std::string info_payload(const PathLogInfo& i, int version) {
     // field existed.
     if (i.mantissa_bits < kFullMantissaBits) {
         out << "mantissa_bits=" << i.mantissa_bits << "\n";
+    }
+    // Only when it is not what a log without the key means (roulette_start_when_unstated), for
+    // the same reason.
+    if (i.roulette_start != roulette_start_when_unstated(version, i.max_depth)) {
+        out << "roulette_start=" << i.roulette_start << "\n";
     }
     return out.str();
 }
@@ -135,6 +168,9 @@ bool parse_info(const std::string& path,
             return false;
         }
         info.mantissa_bits = int(value);
+    }
+    if (!parse_roulette_start(path, fields, version, info, error)) {
+        return false;
     }
     if (v[1] <= 0 || v[2] <= 0 || v[1] > 65536 || v[2] > 65536 || info.x0 < 0 || info.y0 < 0
         || info.x1 > info.width || info.y1 > info.height || info.x0 >= info.x1 || info.y0 >= info.y1

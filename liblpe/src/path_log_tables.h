@@ -10,6 +10,8 @@
 namespace lpe::log_io {
 
 std::string info_payload(const PathLogInfo& info, int version);
+/// What a log of this version without a roulette_start field means (docs/pathlog.md 3.4).
+int roulette_start_when_unstated(int version, int max_depth);
 std::string kind_payload(const PathLogInfo& info);
 std::string key_payload(const std::vector<PathKey>& keys);
 

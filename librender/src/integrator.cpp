@@ -36,14 +36,6 @@ const char* integrator_name(IntegratorKind kind) {
 
 namespace {
 
-// Russian roulette starts once a path has this many scattering vertices (Mitsuba 3's default
-// rr_depth is also 5). Measured on the peers' Cornell box and examples/cornell (sobol sampler, max
-// depth 8): starting at 3, 4, 5 or never, the render() instructions times the squared relative
-// error, i.e. the time to a given error, were 174, 154, 145 and 153 on the first (5 beats 3 by
-// 1.2x) and 15.0 against 13.8 (3 against 5) on the second. At 3, too many paths died while
-// they still carried most of their light.
-constexpr int kRouletteFromVertex = 5;
-
 // The camera sample and the dimensions of the first two scattering vertices (light choice,
 // light point, lobe choice and direction at each) are Sobol points; deeper vertices take
 // independent numbers. Sobol dimensions cost about ten times as much as PCG32 numbers, and
@@ -405,8 +397,9 @@ void trace_sample(const RenderContext& c,
             path.medium = dot(direction, sp.ng) < 0 ? mesh.material : -1;
         }
 
-        // Russian roulette after a few bounces, keeping the estimate unbiased.
-        if (path.scattering_vertices >= kRouletteFromVertex) {
+        // Russian roulette from the context's start on (kDefaultRouletteStart says why 5),
+        // keeping the estimate unbiased.
+        if (path.scattering_vertices >= c.roulette_start) {
             const float q = std::min(0.95f, path.throughput.max_component());
             if (sampler.next_1d() >= q) {
                 break;

@@ -46,6 +46,14 @@ Expected<RenderedFrame> render(const Scene& scene,
                                const RenderSettings& settings,
                                const std::vector<AovRequest>& aovs,
                                const Progress& progress) {
+    if (settings.roulette_start < 1) {
+        return Diagnostic{Severity::Error,
+                          ErrorKind::BadSetting,
+                          "Russian roulette's start must be a scattering vertex, 1 or more; got "
+                              + std::to_string(settings.roulette_start),
+                          {},
+                          {}};
+    }
     Expected<std::shared_ptr<RayTracer>> tracer = RayTracer::create(scene, settings.threads);
     if (!tracer) {
         return tracer.errors();
@@ -76,6 +84,7 @@ Expected<RenderedFrame> render(const Scene& scene,
     context.aovs = &bound;
     context.integrator = settings.integrator;
     context.max_depth = settings.max_depth;
+    context.roulette_start = settings.roulette_start;
     context.width = settings.width;
     context.height = settings.height;
     context.set_camera(scene.camera);
@@ -201,6 +210,7 @@ Expected<RenderedFrame> render(const Scene& scene,
         info.sample_end = settings.sample_end;
         info.prefix_length = settings.log_prefix_length;
         info.max_depth = settings.max_depth;
+        info.roulette_start = effective_roulette_start(settings.roulette_start, settings.max_depth);
         info.seed = settings.seed;
         info.integrator = integrator_name(settings.integrator);
         info.sampler = sampler_name(settings.sampler);

@@ -175,7 +175,7 @@ add_test(NAME cli.log_info_rewritten_v1 COMMAND $<TARGET_FILE:lpe-comp> info fro
 set_tests_properties(cli.log_merge_rewrites_v1 PROPERTIES FIXTURES_SETUP rewritten_v1
                      LABELS "diagnostics")
 set_tests_properties(cli.log_info_rewritten_v1 PROPERTIES FIXTURES_REQUIRED rewritten_v1
-    LABELS "diagnostics" PASS_REGULAR_EXPRESSION "keys:         228 .*entries:      1590;")
+    LABELS "diagnostics" PASS_REGULAR_EXPRESSION "Russian roulette from vertex 3.*keys:         228 .*entries:      1590;")
 add_test(NAME cli.log_layers_back_to_beauty
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/back_to_beauty.sh small_layers.exr 1e-5
                  emission lighting gi specular reflection refraction sss)
@@ -243,6 +243,38 @@ lpe_rounded_log_test(log_merge_mixed_precision 0
 lpe_rounded_log_test(log_merge_cannot_refine 2
     "re:--log-mantissa-bits 16: the inputs' values are already rounded to 10 mantissa bits"
     merge rounded.lpl -o never.lpl --log-mantissa-bits 16)
+
+# Russian roulette's start (--roulette-start): a bad value is a usage error that writes nothing;
+# the EXR header, info and --json info state it (a version-1 log's is 3: every one predates
+# roulette from vertex 5); merge refuses logs of another start.
+lpe_render_cli_test(bad_roulette_start 2 ${FURNACE} -o ${SCRATCH} --roulette-start 0)
+lpe_render_cli_test(roulette_start_past_max_depth 2 ${FURNACE} -o ${SCRATCH} --max-depth 4
+                    --roulette-start 6)
+add_test(NAME cli.render_bad_roulette_start_writes_nothing
+         COMMAND bash -c "rm -f no_rr.exr no_rr.lpl; \"$0\" \"$1\" -o no_rr.exr --log no_rr.lpl --max-depth 4 --roulette-start 9 --res 8x8 --spp 1 -q; test $? = 2 && test ! -e no_rr.exr && test ! -e no_rr.lpl"
+                 $<TARGET_FILE:lpe-render> ${FURNACE})
+add_test(NAME cli.log_render_roulette
+         COMMAND $<TARGET_FILE:lpe-render> ${CORNELL} -o log_render_roulette.exr --res 32x32 -q
+                 --log roulette3.lpl --log-prefix 2 --samples 8:16 --roulette-start 3)
+set_tests_properties(cli.render_bad_roulette_start_writes_nothing PROPERTIES LABELS "diagnostics")
+set_tests_properties(cli.log_render_roulette PROPERTIES FIXTURES_SETUP roulette_log
+                     LABELS "diagnostics")
+function(lpe_roulette_log_test name status expected)
+    add_test(NAME cli.${name} COMMAND bash ${EXPECT} ${status} ${expected} ${ARGN})
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "small_log;roulette_log"
+                         LABELS "diagnostics")
+endfunction()
+lpe_roulette_log_test(log_exr_roulette_start 0 "re:lpe:roulette_start: \"3\""
+    oiiotool --info -v log_render_roulette.exr)
+lpe_roulette_log_test(log_info_roulette 0
+    "re:settings:     mis, sobol sampler, max depth 8, Russian roulette from vertex 3, seed 0"
+    $<TARGET_FILE:lpe-comp> info roulette3.lpl)
+lpe_roulette_log_test(log_info_default_roulette 0
+    "re:max depth 8, Russian roulette from vertex 5, seed" $<TARGET_FILE:lpe-comp> info small.lpl)
+lpe_roulette_log_test(log_info_roulette_json 0 "re:\"max_depth\": 8, \"roulette_start\": 3,"
+    $<TARGET_FILE:lpe-comp> --json info roulette3.lpl)
+lpe_roulette_log_test(log_merge_other_roulette 2 ${GOLDEN}/log_merge_other_roulette.txt
+    $<TARGET_FILE:lpe-comp> merge small.lpl roulette3.lpl -o never.lpl)
 
 # lpe-comp run: comp files on a log at the default key prefix, on EXRs, and their refusals.
 set(COMPS ${CMAKE_CURRENT_SOURCE_DIR}/inputs/comp)

@@ -11,11 +11,25 @@
 #include "lpe/path_key_cache.h"
 #include "lpe/progress.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace lpe {
+
+/// Russian roulette's first vertex in a log whose INFO does not state it (docs/pathlog.md 3.4):
+/// 5, the renderer's fixed value from commit da063c4 until it became a setting. A log states the
+/// start only when it differs, so that a default render writes the bytes it wrote before.
+constexpr int kUnstatedRouletteStart = 5;
+/// Every version-1 log is older than commit da063c4 and was rendered with roulette from vertex 3.
+constexpr int kVersion1RouletteStart = 3;
+
+/// The start a render actually runs: one past the deepest vertex means no roulette, and every
+/// later start is the same render, so a log or an EXR states it as max_depth + 1.
+constexpr int effective_roulette_start(int start, int max_depth) {
+    return std::min(start, max_depth + 1);
+}
 
 /// What a log describes: the shot, the render settings and the vertex kinds.
 struct PathLogInfo {
@@ -24,6 +38,9 @@ struct PathLogInfo {
     int sample_begin = 0, sample_end = 0;
     int prefix_length = 0;  ///< K: scattering vertices kept exactly at the start of a key
     int max_depth = 0;
+    /// The first scattering vertex at which Russian roulette may end a path, 1 to max_depth + 1
+    /// (max_depth + 1: no roulette); see effective_roulette_start.
+    int roulette_start = kUnstatedRouletteStart;
     std::uint64_t seed = 0;
     std::string integrator;
     std::string sampler;  ///< "sobol" or "independent"

@@ -24,6 +24,15 @@ enum class IntegratorKind {
     Light,  ///< light sampling only: singular chains and non-light emitters are never found
 };
 
+/// Russian roulette's default start: paths keep their first four scattering vertices (Mitsuba 3's
+/// default rr_depth is also 5). Measured on the peers' Cornell box and examples/cornell (sobol
+/// sampler, max depth 8): starting at 3, 4, 5 or never, the render() instructions times the
+/// squared relative error, i.e. the time to a given error, were 174, 154, 145 and 153 on the first
+/// (5 beats 3 by 1.2x) and 15.0 against 13.8 (3 against 5) on the second. At 3, too many paths
+/// died while they still carried most of their light. A later start costs the path log entries:
+/// docs/pathlog.md 6 measures both.
+constexpr int kDefaultRouletteStart = 5;
+
 /// Parses "mis", "bsdf", "light".
 bool parse_integrator(const std::string& name, IntegratorKind& out);
 const char* integrator_name(IntegratorKind kind);
@@ -71,6 +80,8 @@ struct RenderContext {
     const std::vector<BoundAov>* aovs = nullptr;
     IntegratorKind integrator = IntegratorKind::Mis;
     int max_depth = 8;  ///< most scattering vertices in a path
+    /// From this many scattering vertices on, Russian roulette may end a path after each bounce.
+    int roulette_start = kDefaultRouletteStart;
     int width = 0, height = 0;
     // The camera's constants, computed once per frame rather than once per sample.
     float aspect = 1;        ///< width / height

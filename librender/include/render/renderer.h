@@ -24,6 +24,10 @@ struct RenderSettings {
     int width = 256, height = 256;
     int sample_begin = 0, sample_end = 16;  ///< sample indices [begin, end)
     int max_depth = 8;
+    /// The first scattering vertex at which Russian roulette may end a path (>= 1; a start past
+    /// max_depth runs no roulette). Changes the noise and the path log's entries, not the
+    /// expected image.
+    int roulette_start = kDefaultRouletteStart;
     std::uint64_t seed = 0;
     IntegratorKind integrator = IntegratorKind::Mis;
     SamplerKind sampler = SamplerKind::Sobol;

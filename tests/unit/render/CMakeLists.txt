@@ -16,6 +16,9 @@ lpe_add_gtest(exr_output_test SOURCES exr_output_test.cpp LIBS lpe::render OpenI
 lpe_add_gtest(integrator_test SOURCES integrator_test.cpp LIBS lpe::render LABELS stats)
 lpe_add_gtest(events_test SOURCES events_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(determinism_test SOURCES determinism_test.cpp LIBS lpe::render LABELS unit)
+# Russian roulette's start: the same expected image at every start (statistical), what it
+# changes in the path log (exact), how the log records it.
+lpe_add_gtest(roulette_start_test SOURCES roulette_start_test.cpp LIBS lpe::render LABELS stats)
 lpe_add_gtest(path_log_test SOURCES path_log_test.cpp LIBS lpe::render LABELS unit)
 lpe_add_gtest(path_log_file_test SOURCES path_log_file_test.cpp LIBS lpe::render LABELS unit)
 # The precision test re-encodes a log's header itself (zstd, and zlib's CRC-32).
