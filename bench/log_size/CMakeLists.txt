@@ -22,3 +22,8 @@ endif()
 # precision_study measures what reduced-precision logs save and cost (docs/pathlog.md 6).
 add_executable(precision_study precision_study.cpp)
 target_link_libraries(precision_study PRIVATE lpe::lpe lpe::comp lpe_warnings)
+
+# cap_study simulates coarser keys (a capped middle length, other K) on an exact log: entries,
+# bytes and the expressions they would make ambiguous (docs/pathlog.md 6).
+add_executable(cap_study cap_study.cpp)
+target_link_libraries(cap_study PRIVATE lpe::lpe lpe_warnings)

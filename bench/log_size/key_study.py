@@ -142,30 +142,32 @@ def main():
         study, scene = path.name.split("_")[:2]
         spp = int(log.info["samples"].split(":")[1]) - int(log.info["samples"].split(":")[0])
         depth = int(log.info["max_depth"])
+        roulette = log.roulette_start
         for name, key_of in schemes(log).items():
             mean, p95, most = count_entries(log, key_of)
             rows.append({"study": study, "scene": scene, "spp": spp, "max_depth": depth,
-                         "scheme": name, "entries_mean": round(mean, 3), "entries_p95": p95,
+                         "roulette_start": roulette, "scheme": name, "entries_mean": round(mean, 3), "entries_p95": p95,
                          "entries_max": most})
         for n, (per_pixel, share) in lengths(log).items():
             length_rows.append({"study": study, "scene": scene, "spp": spp, "max_depth": depth,
-                                "scattering_vertices": n,
+                                "roulette_start": roulette, "scattering_vertices": n,
                                 "entries_per_pixel": round(per_pixel, 3),
                                 "energy_share": f"{share:.5f}"})
         # The budget applies to the design's key at the default K = 4.
         design = rekey_pixels(log, make_scheme(4))
         for n, (mean, most) in budget_tails(design, budgets).items():
             budget_rows.append({"study": study, "scene": scene, "spp": spp, "max_depth": depth,
-                                "budget": n, "outside_mean": f"{mean:.5f}",
+                                "roulette_start": roulette, "budget": n, "outside_mean": f"{mean:.5f}",
                                 "outside_max": f"{most:.5f}"})
         print(f"key_study.py: {path.name}: {len(log.keys)} signatures", flush=True)
     for name, fields, table in (
-            ("key_study.csv", ["study", "scene", "spp", "max_depth", "scheme", "entries_mean",
-                               "entries_p95", "entries_max"], rows),
-            ("budget.csv", ["study", "scene", "spp", "max_depth", "budget", "outside_mean",
-                            "outside_max"], budget_rows),
-            ("lengths.csv", ["study", "scene", "spp", "max_depth", "scattering_vertices",
-                             "entries_per_pixel", "energy_share"], length_rows)):
+            ("key_study.csv", ["study", "scene", "spp", "max_depth", "roulette_start", "scheme",
+                               "entries_mean", "entries_p95", "entries_max"], rows),
+            ("budget.csv", ["study", "scene", "spp", "max_depth", "roulette_start", "budget",
+                            "outside_mean", "outside_max"], budget_rows),
+            ("lengths.csv", ["study", "scene", "spp", "max_depth", "roulette_start",
+                             "scattering_vertices", "entries_per_pixel", "energy_share"],
+             length_rows)):
         with open(args.out / name, "w", newline="", encoding="utf-8") as out:
             writer = csv.DictWriter(out, fieldnames=fields)
             writer.writeheader()

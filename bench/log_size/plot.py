@@ -2,7 +2,8 @@
 """Chart the path-log size study: entries and bytes per pixel against samples, per K and depth.
 
 Reads log_size.csv and key_study.csv from the results directory and writes entries.png,
-bytes.png and key_study.png beside them. Needs matplotlib (bench/log_size/run.sh makes a venv).
+bytes.png, roulette.png (the Russian-roulette starts and reduced precisions) and key_study.png
+beside them. Needs matplotlib (bench/log_size/run.sh makes a venv).
 """
 
 import argparse
@@ -132,6 +133,47 @@ def plot_key_study(rows, out):
     plt.close(fig)
 
 
+def plot_roulette(rows, out):
+    """Entries and bytes per pixel (K = 6) of the Cornell crop against spp, per roulette start,
+    the bytes also at the reduced precisions."""
+    crop = [r for r in rows if r["scene"] == "cornell" and r["study"] in ("size", "roulette")
+            and r["k"] == "6" and r.get("roulette_start")]
+    if not crop:
+        return
+    depth = max(int(r["max_depth"]) for r in crop)
+    crop = [r for r in crop if int(r["max_depth"]) == depth]
+    starts = sorted({int(r["roulette_start"]) for r in crop})
+    bits = sorted({c[len("bytes_per_pixel_m"):] for r in crop for c in r
+                   if c.startswith("bytes_per_pixel_m") and r[c]}, key=int, reverse=True)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for start in starts:
+        line = sorted((int(r["spp"]), r) for r in crop if int(r["roulette_start"]) == start)
+        spp = [s for s, _ in line]
+        drawn = left.plot(spp, [float(r["entries_mean"]) for _, r in line], marker="o",
+                          markersize=3, label=f"roulette from vertex {start}")
+        colour = drawn[0].get_color()
+        for column, style, label in [("bytes_per_pixel", "-", "23 bits")] + [
+                (f"bytes_per_pixel_m{b}", ls, f"{b} bits") for b, ls in zip(bits, ("--", ":"))]:
+            right.plot(spp, [float(r[column]) for _, r in line], style, color=colour,
+                       marker="o", markersize=3, label=f"vertex {start}, {label}")
+    right.axhline(2048, color="red", linewidth=1.5, alpha=0.6, label="target: 2 KB at 1024")
+    byte_columns = ["bytes_per_pixel"] + [f"bytes_per_pixel_m{b}" for b in bits]
+    for ax, label, values in (
+            (left, "entries per pixel (mean)", [float(r["entries_mean"]) for r in crop]),
+            (right, "bytes per pixel (.lpl v2)",
+             [float(r[c]) for r in crop for c in byte_columns] + [2048])):
+        log_log(ax, values)
+        ax.set_xlabel("samples per pixel")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6)
+    fig.suptitle(f"cornell crop, max depth {depth}, K = 6: where Russian roulette starts",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("results", type=Path, help="results/log_size")
@@ -140,13 +182,15 @@ def main():
     plot_per_k(rows, "entries_mean", "entries per pixel (mean)",
                "Path-log entries per pixel (48x48 crop of 256x256)",
                args.results / "entries.png", growth_target)
-    plot_per_k(rows, "bytes_per_pixel", "bytes per pixel (.lpl v1)",
+    plot_per_k(rows, "bytes_per_pixel", "bytes per pixel (.lpl v2)",
                "Path-log bytes per pixel (48x48 crop of 256x256)",
                args.results / "bytes.png", bytes_target)
+    plot_roulette(rows, args.results / "roulette.png")
     key_study = args.results / "key_study.csv"
     if key_study.exists():
         plot_key_study(read_rows(key_study), args.results / "key_study.png")
-    print("plot.py: wrote entries.png, bytes.png and key_study.png in", args.results)
+    print("plot.py: wrote entries.png, bytes.png, roulette.png and key_study.png in",
+          args.results)
 
 
 if __name__ == "__main__":

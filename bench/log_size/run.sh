@@ -3,7 +3,7 @@
 # OpenEXR and other encodings, damage files, plot; figures in results/log_size/, charts copied
 # to docs/images/ (docs/pathlog.md explains them).
 #
-#   bench/log_size/run.sh            # everything from scratch (16-25 min on 2 busy cores)
+#   bench/log_size/run.sh            # everything from scratch (about 50 min on 2 busy cores)
 #   bench/log_size/run.sh --resume   # reuse renders already in results/log_size/runs/
 #
 # Environment: LPE_LOG_SIZE_BUILD (build directory, default build/log_size), LPE_LOG_SIZE_OUT
@@ -95,7 +95,7 @@ fi
 python3 "$here/summary.py" "$out"
 if [[ "$out" == "$root/results/log_size" ]]; then
     mkdir -p "$root/docs/images"
-    for png in entries bytes key_study; do
+    for png in entries bytes roulette key_study; do
         cp "$out/$png.png" "$root/docs/images/pathlog_$png.png"
     done
 fi

@@ -83,6 +83,48 @@ def growth_table(rows):
     return table(["scene", "depth"] + [f"K = {k}" for k in KS] + ["B/px at 1024, K = 4"], body)
 
 
+def roulette_rows(rows):
+    """The Cornell crop by (roulette start, depth, spp, k): the size study's renders are start 5."""
+    return index([r for r in rows if r["scene"] == "cornell" and r["study"] in ("size", "roulette")
+                  and r.get("roulette_start")], "roulette_start", "max_depth", "spp", "k")
+
+
+def roulette_table(rows):
+    by = roulette_rows(rows)
+    bits = sorted({c[len("bytes_per_pixel_m"):] for r in rows for c in r
+                   if c.startswith("bytes_per_pixel_m")}, key=int, reverse=True)
+    reference = {}  # per depth and spp: start 5's noise x CPU time
+    for (start, depth, spp, k), r in by.items():
+        if start == "5" and k == "none" and r.get("relative_variance"):
+            reference[depth, spp] = float(r["relative_variance"]) * float(r["render_cpu_seconds"])
+    body = []
+    for start, depth, spp in sorted({key[:3] for key in by},
+                                    key=lambda x: (int(x[1]), int(x[0]), int(x[2]))):
+        at = (start, depth, spp)
+        k6, plain = by.get(at + ("6",)), by.get(at + ("none",))
+        lower = by.get((start, depth, "256", "6"))
+        growth = (f"{float(k6['entries_mean']) / float(lower['entries_mean']):.2f}"
+                  if spp == "1024" and k6 and lower else "")
+        cost = "-"
+        if plain and plain.get("relative_variance") and (depth, spp) in reference:
+            ratio = (float(plain["relative_variance"]) * float(plain["render_cpu_seconds"])
+                     / reference[depth, spp])
+            cost = f"{ratio:.2f}"
+        body.append([start, depth, spp,
+                     " / ".join(cell(by, at + ("6",), c, "{:.0f}")
+                                for c in ("entries_mean", "entries_p95", "entries_max")),
+                     cell(by, at + ("full",), "entries_mean"), growth,
+                     " / ".join([cell(by, at + ("6",), "bytes_per_pixel", "{:.0f}")]
+                                + [cell(by, at + ("6",), f"bytes_per_pixel_m{b}", "{:.0f}")
+                                   for b in bits]),
+                     cell(by, at + ("none",), "render_cpu_seconds", "{:.2f}"),
+                     cell(by, at + ("6",), "render_cpu_seconds", "{:.2f}"), cost])
+    return table(["roulette from", "depth", "spp", "entries/px K = 6, mean / p95 / max",
+                  "exact log", "x from 256", "B/px K = 6 at " + " / ".join(["23"] + bits) + " bits",
+                  "CPU s, no log", "CPU s, K = 6 log",
+                  "variance x CPU s, against start 5"], body)
+
+
 def certification_table(rows, cert):
     amb = defaultdict(list)
     for c in cert:
@@ -199,6 +241,7 @@ def main():
     sections = [
         ("Sizes (48x48 crop)", size_tables(rows)),
         ("Growth of entries/px from 256 to 1024 spp", growth_table(rows)),
+        ("Russian roulette's start and reduced precision (cornell crop)", roulette_table(rows)),
         ("Certification, cornell full frame 256x256", certification_table(
             rows, read(r / "certification.csv"))),
         ("Render and evaluation time (s, 1 thread, shared machine)", time_table(rows)),
