@@ -11,7 +11,7 @@ namespace lpe::app {
 struct GlobalOptions {
     std::size_t max_states = 0;  ///< 0: the library default
     bool json = false;
-    ProgressMode progress = ProgressMode::automatic;  ///< progress lines of long steps
+    ProgressMode progress = ProgressMode::Automatic;  ///< progress lines of long steps
 };
 
 /// Each add_* registers a subcommand whose callback stores its exit code in `exit_code`.

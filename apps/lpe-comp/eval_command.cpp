@@ -169,9 +169,10 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
         image.colour_space = "Linear Rec.709 (sRGB)";
         image.samples = log->info.samples();
         image.attributes = {"lpe:scene=" + log->info.scene};
-        ProgressLine line("writing " + args.output, options.progress);
-        const std::vector<Diagnostic> errors =
-            comp::write_layers_exr(args.output, image, args.half, line.callback());
+        const std::vector<Diagnostic> errors = [&] {
+            ProgressLine line("writing " + args.output, options.progress);  // ended before errors
+            return comp::write_layers_exr(args.output, image, args.half, line.callback());
+        }();
         if (!errors.empty()) {
             print_diagnostics("", "", errors);
             return kExitFailure;

@@ -28,11 +28,11 @@ std::string seconds(double s) {
 
 bool parse_progress_mode(const std::string& text, ProgressMode& mode) {
     if (text == "auto") {
-        mode = ProgressMode::automatic;
+        mode = ProgressMode::Automatic;
     } else if (text == "always") {
-        mode = ProgressMode::always;
+        mode = ProgressMode::Always;
     } else if (text == "never") {
-        mode = ProgressMode::never;
+        mode = ProgressMode::Never;
     } else {
         return false;
     }
@@ -67,7 +67,7 @@ ProgressLine::ProgressLine(std::string what, ProgressMode mode)
       m_tty(isatty(fileno(stderr)) != 0),
       m_start(Clock::now()),
       m_last_draw(m_start) {
-    m_enabled = mode == ProgressMode::always || (mode == ProgressMode::automatic && m_tty);
+    m_enabled = mode == ProgressMode::Always || (mode == ProgressMode::Automatic && m_tty);
 }
 
 ProgressLine::~ProgressLine() {
@@ -76,10 +76,16 @@ ProgressLine::~ProgressLine() {
     }
     const std::lock_guard<std::mutex> lock(m_mutex);
     if (m_tty && m_drawn) {
-        // Overwrite the bar with the step's total; ESC [K clears what the bar left to its right.
-        const double elapsed = std::chrono::duration<double>(Clock::now() - m_start).count();
-        std::fprintf(stderr, "\r%s: %s done in %s\x1b[K\n", program_name().c_str(), m_what.c_str(),
-                     seconds(elapsed).c_str());
+        // Overwrite the bar with the step's total (ESC [K clears what the bar left to its
+        // right); a step that failed never reached its total, and its bar is only cleared, so
+        // that the error printed next starts on a clean line.
+        if (m_total > 0 && m_done >= m_total) {
+            const double elapsed = std::chrono::duration<double>(Clock::now() - m_start).count();
+            std::fprintf(stderr, "\r%s: %s done in %s\x1b[K\n", program_name().c_str(),
+                         m_what.c_str(), seconds(elapsed).c_str());
+        } else {
+            std::fprintf(stderr, "\r\x1b[K");
+        }
     }
 }
 
@@ -106,7 +112,7 @@ void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
         }
         m_last_draw = now;
         m_drawn = true;
-        std::fprintf(stderr, "\r%s: %s   ", program_name().c_str(),
+        std::fprintf(stderr, "\r%s: %s\x1b[K", program_name().c_str(),
                      progress_text(m_what, m_done, m_total, elapsed, true).c_str());
         std::fflush(stderr);
         return;

@@ -15,7 +15,7 @@
 
 namespace lpe::app {
 
-enum class ProgressMode { automatic, always, never };
+enum class ProgressMode { Automatic, Always, Never };
 
 /// Parses "auto", "always" or "never" (the --progress flag's values).
 bool parse_progress_mode(const std::string& text, ProgressMode& mode);

@@ -170,14 +170,17 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
     return input;
 }
 
-// The input's colour space as the config names it. OpenImageIO tags EXRs with its own names;
-// the linear ones mean the renderer's space.
+// The input's colour space as the config names it. An EXR without lpe's tag is named by its
+// primaries (comp/src/layers_exr.cpp): "Linear" for Rec.709 (the renderer's space), ACEScg or
+// ACES2065-1; other primaries give no name.
 std::optional<std::string> resolve_colour_space(const std::string& tagged,
                                                 const comp::ColourConfig& colour,
                                                 std::vector<std::string>& notes) {
     if (tagged.empty()) {
-        notes.push_back("the input does not say its colour space: taken as "
-                        + colour.working_space() + " (set [input] colorspace to say otherwise)");
+        notes.push_back(
+            "the input names no colour space lpe recognises (no lpe:colorspace, and "
+            "primaries other than Rec.709 or ACES): taken as "
+            + colour.working_space() + " (set [input] colorspace to say otherwise)");
         return colour.working_space();
     }
     if (colour.has_colour_space(tagged)) {
@@ -679,12 +682,17 @@ int run(const RunArgs& args, const GlobalOptions& options) {
         layers_exr.layers.push_back({l.spec.name, l.expression, l.image, l.spec.description});
     }
     if (spec.partition) {
-        layers_exr.layers.push_back({"check_error", "layers' sum minus the beauty", sum.error});
+        layers_exr.layers.push_back(
+            {"check_error", "", sum.error, "the layers' sum minus the beauty"});
     }
     // Each EXR with its own progress line, as the writes are most of a big run.
     auto write_exr = [&](const std::string& path, const comp::LayersImage& image) {
-        ProgressLine line("writing " + path, options.progress);
-        append(comp::write_layers_exr(path, image, spec.half, line.callback()));
+        std::vector<Diagnostic> failures;
+        {
+            ProgressLine line("writing " + path, options.progress);  // ended before errors
+            failures = comp::write_layers_exr(path, image, spec.half, line.callback());
+        }
+        append(std::move(failures));
     };
     write_exr((out / spec.layers_file).string(), layers_exr);
     comp::LayersImage comp_exr = layers_exr;

@@ -1,14 +1,14 @@
 // The layers EXR writer and reader, through libexr (OpenEXR's API).
 #include "comp/layers_exr.h"
 
+#include "exr/exr_reader.h"
+#include "exr/exr_writer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <sstream>
-
-#include "exr/exr_reader.h"
-#include "exr/exr_writer.h"
 
 namespace lpe::comp {
 
@@ -181,7 +181,7 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
             return file_error(
                 path, "part " + std::to_string(index) + " has another data window than part 0");
         }
-        result.skipped.insert(result.skipped.end(), part.subsampled.begin(), part.subsampled.end());
+        result.skipped.insert(result.skipped.end(), part.set_aside.begin(), part.set_aside.end());
         // A multi-part file may name a part and leave its channels bare (R G B).
         const std::string prefix = index > 0 ? part.name : "";
         const std::size_t nchannels = part.channels.size();

@@ -1,5 +1,5 @@
 // The PNG writer, with libpng's own error idiom: its error callback records the message and
-// jumps back to the setjmp in write_png_file (nothing with a destructor lives between the two).
+// jumps back to the setjmp in write_rows (nothing with a destructor lives between the two).
 #include "png_file.h"
 
 #include <png.h>
@@ -15,15 +15,24 @@ namespace {
 
 struct PngErrors {
     char message[256] = "";
+    char warning[256] = "";  ///< the last warning: libpng often gives the reason there
 };
 
 void record_png_error(png_structp png, png_const_charp message) {
     auto* errors = static_cast<PngErrors*>(png_get_error_ptr(png));
-    std::snprintf(errors->message, sizeof errors->message, "%s", message);
+    if (errors->warning[0] != '\0') {
+        std::snprintf(errors->message, sizeof errors->message, "%.120s (%.120s)", message,
+                      errors->warning);
+    } else {
+        std::snprintf(errors->message, sizeof errors->message, "%s", message);
+    }
     png_longjmp(png, 1);
 }
 
-void ignore_png_warning(png_structp, png_const_charp) {}
+void record_png_warning(png_structp png, png_const_charp message) {
+    auto* errors = static_cast<PngErrors*>(png_get_error_ptr(png));
+    std::snprintf(errors->warning, sizeof errors->warning, "%s", message);
+}
 
 // The rows, written by libpng; false when it reported an error (then in `errors`).
 bool write_rows(std::FILE* out,
@@ -32,17 +41,19 @@ bool write_rows(std::FILE* out,
                 const std::vector<std::uint8_t>& rgb,
                 PngErrors& errors) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &errors, record_png_error,
-                                              ignore_png_warning);
+                                              record_png_warning);
     if (png == nullptr) {
         std::snprintf(errors.message, sizeof errors.message, "out of memory");
         return false;
     }
     png_infop info = png_create_info_struct(png);
-    if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    if (info == nullptr) {
+        png_destroy_write_struct(&png, nullptr);
+        std::snprintf(errors.message, sizeof errors.message, "out of memory");
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png)) != 0) {  // libpng reported an error (record_png_error)
         png_destroy_write_struct(&png, &info);
-        if (errors.message[0] == '\0') {
-            std::snprintf(errors.message, sizeof errors.message, "out of memory");
-        }
         return false;
     }
     png_init_io(png, out);

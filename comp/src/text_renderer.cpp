@@ -20,25 +20,51 @@ Diagnostic font_error(const std::string& font, const std::string& what) {
     return Diagnostic{Severity::Error, ErrorKind::BadFile, font + ": " + what, {}, {}};
 }
 
-// The code points of UTF-8 `text`; a malformed sequence is one U+FFFD.
+// The code points of UTF-8 `text`. Each maximal ill-formed piece (a stray continuation byte,
+// a truncated sequence, an overlong form, a surrogate, anything past U+10FFFF) is one U+FFFD,
+// as Unicode's "best practice" for decoders says.
 std::vector<char32_t> code_points(const std::string& text) {
     std::vector<char32_t> out;
-    for (std::size_t i = 0; i < text.size();) {
-        const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const std::size_t n = text.size();
+    auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    for (std::size_t i = 0; i < n;) {
         const unsigned char c = byte(i);
-        const int length = c < 0x80           ? 1
-                           : (c >> 5) == 0x6  ? 2
-                           : (c >> 4) == 0xE  ? 3
-                           : (c >> 3) == 0x1E ? 4
-                                              : 0;
-        bool valid = length > 0 && i + std::size_t(length) <= text.size();
-        char32_t cp = length == 1 ? c : length == 2 ? c & 0x1F : length == 3 ? c & 0x0F : c & 0x07;
-        for (int k = 1; valid && k < length; ++k) {
-            valid = (byte(i + std::size_t(k)) & 0xC0) == 0x80;
-            cp = (cp << 6) | (byte(i + std::size_t(k)) & 0x3F);
+        if (c < 0x80) {
+            out.push_back(c);
+            ++i;
+            continue;
         }
-        out.push_back(valid ? cp : U'\uFFFD');
-        i += valid ? std::size_t(length) : 1;
+        // The length and the range of the second byte (which rules out overlong forms,
+        // surrogates and code points past U+10FFFF); continuation bytes are 80..BF.
+        int length = 0;
+        unsigned char low = 0x80, high = 0xBF;
+        if (c >= 0xC2 && c <= 0xDF) {
+            length = 2;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            length = 3;
+            low = c == 0xE0 ? 0xA0 : 0x80;
+            high = c == 0xED ? 0x9F : 0xBF;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            length = 4;
+            low = c == 0xF0 ? 0x90 : 0x80;
+            high = c == 0xF4 ? 0x8F : 0xBF;
+        }
+        char32_t cp = c & (length == 2 ? 0x1F : length == 3 ? 0x0F : 0x07);
+        std::size_t k = 1;
+        for (; length > 0 && k < std::size_t(length) && i + k < n; ++k) {
+            const unsigned char b = byte(i + k);
+            if (b < (k == 1 ? low : 0x80) || b > (k == 1 ? high : 0xBF)) {
+                break;
+            }
+            cp = (cp << 6) | (b & 0x3F);
+        }
+        if (length > 0 && k == std::size_t(length)) {
+            out.push_back(cp);
+            i += k;
+        } else {
+            out.push_back(U'\uFFFD');
+            i += std::max<std::size_t>(k, 1);  // the valid prefix, or the lone byte
+        }
     }
     return out;
 }
@@ -99,7 +125,7 @@ Expected<int> TextRenderer::width(const std::string& text, const std::string& fo
     }
     long pen = 0, right = 0;
     for (const char32_t cp : code_points(text)) {
-        if (FT_Load_Glyph(*f, State::glyph(*f, cp), FT_LOAD_DEFAULT) != 0) {
+        if (FT_Load_Glyph(*f, State::glyph(*f, cp), FT_LOAD_NO_BITMAP) != 0) {
             return font_error(font, "cannot load a glyph to measure text");
         }
         const FT_GlyphSlot g = (*f)->glyph;
@@ -129,11 +155,21 @@ std::vector<Diagnostic> TextRenderer::draw(Rgb8Image& image,
     }
     long pen = x;
     for (const char32_t cp : code_points(text)) {
-        if (FT_Load_Glyph(*f, State::glyph(*f, cp), FT_LOAD_RENDER) != 0) {
+        // Outlines rendered to 8-bit coverage; a font's embedded (possibly 1-bit) bitmaps are
+        // not used.
+        if (FT_Load_Glyph(*f, State::glyph(*f, cp), FT_LOAD_RENDER | FT_LOAD_NO_BITMAP) != 0) {
             return {font_error(font, "cannot draw a glyph")};
         }
         const FT_GlyphSlot g = (*f)->glyph;
         const FT_Bitmap& b = g->bitmap;
+        if (b.rows > 0 && b.pixel_mode != FT_PIXEL_MODE_GRAY) {
+            return {font_error(font, "draws glyphs in a bitmap format other than 8-bit grey")};
+        }
+        // A negative pitch stores rows bottom-up.
+        const auto row_start = [&b](unsigned row) {
+            const long pitch = b.pitch;
+            return b.buffer + (pitch >= 0 ? long(row) * pitch : long(b.rows - 1 - row) * -pitch);
+        };
         const long left = pen + g->bitmap_left, top = long(baseline) - g->bitmap_top;
         for (unsigned row = 0; row < b.rows; ++row) {
             const long y = top + long(row);
@@ -142,7 +178,7 @@ std::vector<Diagnostic> TextRenderer::draw(Rgb8Image& image,
             }
             for (unsigned col = 0; col < b.width; ++col) {
                 const long px = left + long(col);
-                const int a = b.buffer[long(row) * b.pitch + col];
+                const int a = row_start(row)[col];
                 if (px < clip.x0 || px >= clip.x1 || a == 0) {
                     continue;
                 }

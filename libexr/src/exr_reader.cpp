@@ -2,6 +2,8 @@
 // files. Pixels are read part by part into float slices; OpenEXR converts half and uint.
 #include "exr/exr_reader.h"
 
+#include "exr/exr_writer.h"
+
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfChromaticitiesAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -11,7 +13,9 @@
 #include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 
+#include <algorithm>
 #include <exception>
 
 namespace lpe::exr {
@@ -40,8 +44,9 @@ void read_attributes(const Imf::Header& header, ExrPart& part) {
 
 std::optional<std::string> read_exr_parts(const std::string& path, std::vector<ExrPart>& parts) {
     parts.clear();
+    set_exr_threads(0);
     try {
-        Imf::MultiPartInputFile file(path.c_str());
+        Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
         for (int p = 0; p < file.parts(); ++p) {
             const Imf::Header& header = file.header(p);
             ExrPart& part = parts.emplace_back();
@@ -57,8 +62,11 @@ std::optional<std::string> read_exr_parts(const std::string& path, std::vector<E
                 continue;
             }
             for (auto c = header.channels().begin(); c != header.channels().end(); ++c) {
-                if (c.channel().xSampling != 1 || c.channel().ySampling != 1) {
-                    part.subsampled.push_back(c.name());
+                // Subsampled channels have fewer pixels than the window; uint channels hold
+                // ids, not light: neither is read as colour.
+                if (c.channel().xSampling != 1 || c.channel().ySampling != 1
+                    || c.channel().type == Imf::UINT) {
+                    part.set_aside.push_back(c.name());
                 } else {
                     part.channels.push_back(c.name());
                 }
@@ -66,6 +74,15 @@ std::optional<std::string> read_exr_parts(const std::string& path, std::vector<E
             const std::size_t width = std::size_t(part.x1 - part.x0);
             const std::size_t height = std::size_t(part.y1 - part.y0);
             const std::size_t n = part.channels.size();
+            // A damaged header may claim any window: refuse what no lpe frame could be before
+            // allocating it (2^31 floats, 8 GiB).
+            if (double(width) * double(height) * double(std::max<std::size_t>(n, 1))
+                > double(std::size_t(1) << 31)) {
+                parts.clear();
+                return "part " + std::to_string(p) + " claims a data window of "
+                       + std::to_string(width) + "x" + std::to_string(height) + " with "
+                       + std::to_string(n) + " channels, too large to read";
+            }
             part.pixels.assign(width * height * n, 0.0f);
             Imf::FrameBuffer buffer;
             for (std::size_t c = 0; c < n; ++c) {

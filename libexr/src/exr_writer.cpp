@@ -27,6 +27,14 @@
 
 namespace lpe::exr {
 
+void set_exr_threads(int threads) {
+    // OpenEXR's thread pool is process-wide, so it is sized once; the bytes written and the
+    // pixels read are the same for any count.
+    static std::once_flag pool_once;
+    const int workers = threads > 0 ? threads : int(std::thread::hardware_concurrency());
+    std::call_once(pool_once, [workers] { Imf::setGlobalThreadCount(std::max(workers, 1)); });
+}
+
 namespace {
 
 Imf::Header make_header(const ExrImage& image) {
@@ -56,15 +64,10 @@ Imf::Header make_header(const ExrImage& image) {
 // Writes the pixels to `file`, in blocks of rows so that `progress` sees them go. Returns why
 // it failed.
 std::optional<std::string> write_pixels(const std::filesystem::path& file,
-                                        const Imf::Header& header,
                                         const ExrImage& image,
                                         const ProgressFn& progress) {
-    // OpenEXR compresses blocks of lines in its global thread pool; its size is process-wide,
-    // so it is set once. The bytes are the same for any count.
-    static std::once_flag pool_once;
-    const int workers =
-        image.threads > 0 ? image.threads : int(std::thread::hardware_concurrency());
-    std::call_once(pool_once, [workers] { Imf::setGlobalThreadCount(std::max(workers, 1)); });
+    // OpenEXR compresses blocks of lines in its global thread pool.
+    set_exr_threads(image.threads);
 
     // OpenEXR converts between pixel types when reading, not when writing: half channels need
     // half values. Halves end at 65504 and anything larger would become infinity, which no
@@ -83,7 +86,7 @@ std::optional<std::string> write_pixels(const std::filesystem::path& file,
                                   : reinterpret_cast<const char*>(image.pixels.data());
     const std::size_t value_size = image.half ? sizeof(Imath::half) : sizeof(float);
 
-    const Imath::Box2i& data = header.dataWindow();
+    const Imath::Box2i data({image.x0, image.y0}, {image.x1 - 1, image.y1 - 1});
     const std::size_t x_stride = image.channels.size() * value_size;
     const std::size_t y_stride = x_stride * std::size_t(data.max.x - data.min.x + 1);
     Imf::FrameBuffer buffer;
@@ -96,6 +99,9 @@ std::optional<std::string> write_pixels(const std::filesystem::path& file,
         return "cannot create '" + file.string() + "': " + std::strerror(errno);
     }
     try {
+        // OpenEXR refuses some attributes (an empty name, a name given two types) by throwing,
+        // so the header is built in here too.
+        const Imf::Header header = make_header(image);
         // The line offset table is written when the OutputFile is destroyed, which swallows
         // errors; the stream's state still shows them.
         Imf::StdOFStream exr_stream(stream, file.c_str());
@@ -133,8 +139,7 @@ std::optional<std::string> write_exr_image(const std::string& path,
     }
     const std::filesystem::path target(path);
     const std::filesystem::path temporary = temporary_output_path(path, ".partial.exr");
-    if (const std::optional<std::string> problem =
-            write_pixels(temporary, make_header(image), image, progress)) {
+    if (const std::optional<std::string> problem = write_pixels(temporary, image, progress)) {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
         return "cannot write: " + *problem;

@@ -3,11 +3,11 @@
 // every lpe-render process a quarter second of start-up, docs/performance.md).
 #include "render/exr_output.h"
 
+#include "exr/exr_writer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-
-#include "exr/exr_writer.h"
 
 namespace lpe::render {
 

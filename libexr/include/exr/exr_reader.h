@@ -15,12 +15,13 @@ struct ExrPart {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;   ///< the data window [x0, x1) x [y0, y1)
     bool deep = false;                    ///< a deep part: no pixels read
     std::vector<std::string> channels;    ///< in the file's (alphabetical) order
-    /// The data window's rows, channels.size() values a pixel, every type converted to float
-    /// (unsigned integers by value). Empty for a deep part.
+    /// The data window's rows, channels.size() values a pixel, half converted to float. Empty
+    /// for a deep part.
     std::vector<float> pixels;
-    std::vector<std::string> subsampled;         ///< channels sampled below one per pixel: not read
-    std::map<std::string, std::string> strings;  ///< string attributes
-    std::map<std::string, int> ints;             ///< int attributes
+    /// Channels not read: subsampled ones (fewer pixels than the window) and uint ones (ids).
+    std::vector<std::string> set_aside;
+    std::map<std::string, std::string> strings;        ///< string attributes
+    std::map<std::string, int> ints;                   ///< int attributes
     std::optional<std::vector<float>> chromaticities;  ///< red, green, blue, white (x, y) each
 };
 

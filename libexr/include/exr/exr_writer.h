@@ -24,6 +24,10 @@ struct ExrImage {
     int threads = 0;  ///< threads compressing (0 = all cores; the process's first call sets it)
 };
 
+/// Sizes OpenEXR's process-wide thread pool (0 = all cores) on the first call; later calls do
+/// nothing. The writer and the reader call it; results do not depend on the count.
+void set_exr_threads(int threads);
+
 /// Writes `image` to `path` (to a temporary file beside it, then renamed, so that a failure
 /// leaves no partial file and an earlier output intact). `progress` counts the rows written.
 /// Returns why it failed, or nothing.

@@ -235,6 +235,19 @@ TEST(ContactSheetTest, UnicodeLabelsAreDrawnAndMissingGlyphsShownAsQuestionMarks
     Expected<Rgb8Image> replacement = contact_sheet(marks);
     ASSERT_TRUE(replacement.has_value());
     EXPECT_EQ(d->rgb, replacement->rgb);
+    // Each maximal ill-formed piece is one U+FFFD: a truncated sequence, an overlong form (two:
+    // C0 is never a lead byte, 80 is a stray continuation), a code point past U+10FFFF.
+    auto sheet_of = [&](const std::string& title) {
+        std::vector<ContactTile> t = tiles_of(1, 50, 50);
+        t[0].title = title;
+        Expected<Rgb8Image> sheet = contact_sheet(t);
+        EXPECT_TRUE(sheet.has_value());
+        return sheet.has_value() ? sheet->rgb : std::vector<std::uint8_t>{};
+    };
+    EXPECT_EQ(sheet_of("\xe2\x82 layer"), sheet_of("\ufffd layer"));
+    EXPECT_EQ(sheet_of("\xc0\x80 layer"), sheet_of("\ufffd\ufffd layer"));
+    EXPECT_EQ(sheet_of("\xf4\x90\x80\x80 layer"), sheet_of("\ufffd\ufffd\ufffd\ufffd layer"));
+    EXPECT_EQ(sheet_of("\xce\xb1 layer"), sheet_of("\u03b1 layer"));
 }
 
 TEST(ContactSheetTest, MissingFontsAreAnError) {
