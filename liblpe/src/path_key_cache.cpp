@@ -177,42 +177,27 @@ void PathKeyCache::begin(PathLogTile& tile) {
     }
     ++m_tile_number;
     m_current_pixel = 0;
+    m_pixel_x = tile.x0, m_pixel_y = tile.y0;
     m_pixel_first_entry = 0;
 }
 
-void PathKeyCache::start_pixel(std::size_t pixel) {
-    LPE_CHECK(pixel >= m_current_pixel);
-    // Pixels skipped since the current one (no contributions) get empty ranges.
-    for (std::size_t p = m_current_pixel + 1; p <= pixel; ++p) {
-        m_tile->pixel_begin[p] = m_tile->entries.size();
-    }
-    m_current_pixel = pixel;
-    m_pixel_first_entry = std::uint32_t(m_tile->entries.size());
-}
-
-void PathKeyCache::add(
-    int x, int y, Prefix prefix, KindId scatter, KindId emitter, LogValue value) {
+void PathKeyCache::start_pixel(int x, int y) {
     PathLogTile& tile = *m_tile;
     const std::size_t pixel =
         std::size_t(y - tile.y0) * std::size_t(tile.x1 - tile.x0) + std::size_t(x - tile.x0);
-    if (pixel != m_current_pixel) {
-        start_pixel(pixel);
+    LPE_CHECK(pixel >= m_current_pixel);
+    // Pixels skipped since the current one (no contributions) get empty ranges.
+    for (std::size_t p = m_current_pixel + 1; p <= pixel; ++p) {
+        tile.pixel_begin[p] = tile.entries.size();
     }
-    // The key is (the prefix extended by the lobe, the emitter): two node scans, the first of
-    // a line the path has just used.
-    if (scatter != kNoKind) {
-        prefix = extend(prefix, scatter);
-    }
-    const std::uint32_t* found = find_step(prefix, emitter, true);
-    const std::uint32_t id = found != nullptr ? *found : key_new(prefix, emitter);
+    m_current_pixel = pixel;
+    m_pixel_x = x, m_pixel_y = y;
+    m_pixel_first_entry = std::uint32_t(tile.entries.size());
+}
+
+void PathKeyCache::new_entry(std::uint32_t id, LogValue value) {
+    PathLogTile& tile = *m_tile;
     KeyState& key = m_keys[id];
-    if (key.tile == m_tile_number && key.entry >= m_pixel_first_entry) {
-        // The key's entry in this pixel: entries only grow within a tile, so one at or past
-        // the pixel's first is this pixel's.
-        LogValue& sum = tile.entries[key.entry].second;
-        sum.r += value.r, sum.g += value.g, sum.b += value.b;
-        return;
-    }
     if (key.tile != m_tile_number) {
         key.tile = m_tile_number;
         tile.keys.push_back(id);  // the key's first entry in this tile
@@ -232,7 +217,10 @@ void PathKeyCache::add(
 }
 
 void PathKeyCache::finish() {
-    start_pixel(m_tile->pixel_count());
+    // Closes the ranges of the last pixel and of any after it without contributions.
+    for (std::size_t p = m_current_pixel + 1; p <= m_tile->pixel_count(); ++p) {
+        m_tile->pixel_begin[p] = m_tile->entries.size();
+    }
     m_previous_entries = m_tile->entries.size();
     m_previous_keys = m_tile->keys.size();
     m_tile = nullptr;

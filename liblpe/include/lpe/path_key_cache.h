@@ -5,6 +5,8 @@
 #include "lpe/log_value.h"
 #include "lpe/path_key.h"
 
+#include <emmintrin.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -68,8 +70,29 @@ public:
         return next != nullptr ? *next : extend_new(prefix, kind);
     }
     /// Adds a contribution of pixel (x, y) of the tile: the path `prefix`, then `scatter` (the
-    /// lobe of a light sample; kNoKind for none), then `emitter`.
-    void add(int x, int y, Prefix prefix, KindId scatter, KindId emitter, LogValue value);
+    /// lobe of a light sample; kNoKind for none), then `emitter`. Inline up to the sum, which
+    /// is where almost every contribution ends: a key already in the pixel.
+    void add(int x, int y, Prefix prefix, KindId scatter, KindId emitter, LogValue value) {
+        if (x != m_pixel_x || y != m_pixel_y) {
+            start_pixel(x, y);
+        }
+        // The key is (the prefix extended by the lobe, the emitter): two node scans, the
+        // first of a line the path has just used.
+        if (scatter != kNoKind) {
+            prefix = extend(prefix, scatter);
+        }
+        const std::uint32_t* found = find_step(prefix, emitter, true);
+        const std::uint32_t id = found != nullptr ? *found : key_new(prefix, emitter);
+        const KeyState& key = m_keys[id];
+        if (key.tile == m_tile_number && key.entry >= m_pixel_first_entry) {
+            // The key's entry in this pixel: entries only grow within a tile, so one at or
+            // past the pixel's first is this pixel's.
+            LogValue& sum = m_tile->entries[key.entry].second;
+            sum.r += value.r, sum.g += value.g, sum.b += value.b;
+            return;
+        }
+        new_entry(id, value);
+    }
     /// The same for the signature C scattering[0..n) emitter.
     void add(int x, int y, const KindId* scattering, std::size_t n, KindId emitter, LogValue value);
     /// Ends the tile after its last contribution: closes the last pixels' ranges.
@@ -92,9 +115,9 @@ private:
     // the cache more.)
     static constexpr int kNodeSteps = 8;
     struct alignas(64) Node {
-        KindId kinds[kNodeSteps];
-        std::uint32_t values[kNodeSteps];  ///< the next prefix, or the key's id
-        std::uint32_t next = 0;            ///< 1 + the overflow node's index; 0: none
+        KindId kinds[kNodeSteps] = {};          ///< one 16-byte vector (first in the line, aligned)
+        std::uint32_t values[kNodeSteps] = {};  ///< the next prefix, or the key's id
+        std::uint32_t next = 0;                 ///< 1 + the overflow node's index; 0: none
         std::uint8_t count = 0;
         std::uint8_t emitters = 0;  ///< bit i: step i is an emitter's (values[i] a key id)
     };
@@ -104,14 +127,20 @@ private:
         std::uint32_t entry = 0;  ///< its entry in that tile (the latest)
     };
 
+    // The step (prefix, kind), an emitter's or a scattering kind's, or null. The kinds of a
+    // node are compared all at once (SSE2, which every x86-64 has).
     const std::uint32_t* find_step(Prefix prefix, KindId kind, bool emitter) const {
         const Node* node = &m_nodes[prefix];
-        const unsigned want = emitter ? 1u : 0u;
+        const __m128i wanted = _mm_set1_epi16(static_cast<short>(kind));
         for (;;) {
-            for (int i = 0; i < node->count; ++i) {
-                if (node->kinds[i] == kind && ((node->emitters >> i) & 1u) == want) {
-                    return &node->values[i];
-                }
+            const __m128i kinds = _mm_load_si128(reinterpret_cast<const __m128i*>(node->kinds));
+            const __m128i equal = _mm_cmpeq_epi16(kinds, wanted);
+            unsigned match =
+                unsigned(_mm_movemask_epi8(_mm_packs_epi16(equal, _mm_setzero_si128())));
+            match &= (1u << node->count) - 1;
+            match &= emitter ? node->emitters : ~unsigned(node->emitters);
+            if (match != 0) {
+                return &node->values[__builtin_ctz(match)];
             }
             if (node->next == 0) {
                 return nullptr;
@@ -123,7 +152,8 @@ private:
     Prefix extend_new(Prefix prefix, KindId kind);
     Prefix intern(const std::vector<KindId>& words);
     std::uint32_t key_new(Prefix prefix, KindId emitter);
-    void start_pixel(std::size_t pixel);
+    void start_pixel(int x, int y);
+    void new_entry(std::uint32_t id, LogValue value);
 
     int m_k;
     // Interned prefixes, each as the u16 words encode_key() writes for its key up to (not
@@ -141,6 +171,7 @@ private:
     std::vector<KeyState> m_keys;  ///< per key id
     PathLogTile* m_tile = nullptr;
     std::size_t m_current_pixel = 0;
+    int m_pixel_x = 0, m_pixel_y = 0;       ///< the current pixel's coordinates
     std::uint32_t m_pixel_first_entry = 0;  ///< the current pixel's first entry in the tile
     // Each tile begin() starts gets a new number, never 0 (restarted before they wrap): a key
     // whose state has another number has no entry in the tile yet.
