@@ -211,6 +211,16 @@ std::string command_line(int argc, char** argv) {
     return out;
 }
 
+std::string duration_text(double seconds) {
+    char buffer[32];
+    if (seconds < 60) {
+        std::snprintf(buffer, sizeof buffer, "%.1fs", seconds);
+    } else {
+        std::snprintf(buffer, sizeof buffer, "%dm%02ds", int(seconds) / 60, int(seconds) % 60);
+    }
+    return buffer;
+}
+
 std::string json_string(std::string_view text) {
     std::string out = "\"";
     for (char c : text) {

@@ -46,4 +46,7 @@ std::string command_line(int argc, char** argv);
 /// The string with JSON escapes applied, in double quotes.
 std::string json_string(std::string_view text);
 
+/// A duration for progress lines: "4.2s" under a minute, "3m07s" from there.
+std::string duration_text(double seconds);
+
 }  // namespace lpe::app

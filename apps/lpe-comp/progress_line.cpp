@@ -14,16 +14,6 @@ namespace {
 constexpr auto kQuietStart = std::chrono::milliseconds(500);
 constexpr auto kRedraw = std::chrono::milliseconds(100);
 
-std::string seconds(double s) {
-    char buffer[32];
-    if (s < 60) {
-        std::snprintf(buffer, sizeof buffer, "%.1fs", s);
-    } else {
-        std::snprintf(buffer, sizeof buffer, "%dm%02ds", int(s) / 60, int(s) % 60);
-    }
-    return buffer;
-}
-
 }  // namespace
 
 bool parse_progress_mode(const std::string& text, ProgressMode& mode) {
@@ -55,9 +45,9 @@ std::string progress_text(const std::string& what,
     char percent[16];
     std::snprintf(percent, sizeof percent, "%3d%%", int(fraction * 100));
     text += percent;
-    text += "  elapsed " + seconds(elapsed_seconds);
+    text += "  elapsed " + duration_text(elapsed_seconds);
     if (fraction > 0 && fraction < 1) {
-        text += "  ETA " + seconds(elapsed_seconds * (1 - fraction) / fraction);
+        text += "  ETA " + duration_text(elapsed_seconds * (1 - fraction) / fraction);
     }
     return text;
 }
@@ -82,7 +72,7 @@ ProgressLine::~ProgressLine() {
         if (m_total > 0 && m_done >= m_total) {
             const double elapsed = std::chrono::duration<double>(Clock::now() - m_start).count();
             std::fprintf(stderr, "\r%s: %s done in %s\x1b[K\n", program_name().c_str(),
-                         m_what.c_str(), seconds(elapsed).c_str());
+                         m_what.c_str(), duration_text(elapsed).c_str());
         } else {
             std::fprintf(stderr, "\r\x1b[K");
         }

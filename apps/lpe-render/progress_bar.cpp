@@ -1,26 +1,14 @@
 // The progress bar of lpe-render.
 #include "progress_bar.h"
 
+#include "report.h"
+
 #include <unistd.h>
 
 #include <cstdio>
 #include <string>
 
 namespace lpe::app {
-
-namespace {
-
-std::string seconds(double s) {
-    char buffer[32];
-    if (s < 60) {
-        std::snprintf(buffer, sizeof buffer, "%.1fs", s);
-    } else {
-        std::snprintf(buffer, sizeof buffer, "%dm%02ds", int(s) / 60, int(s) % 60);
-    }
-    return buffer;
-}
-
-}  // namespace
 
 ProgressBar::ProgressBar(bool quiet)
     : m_quiet(quiet),
@@ -48,14 +36,15 @@ void ProgressBar::update(std::int64_t done, std::int64_t total) {
         std::string bar(std::size_t(filled), '=');
         bar += std::string(std::size_t(kWidth - filled), ' ');
         std::fprintf(stderr, "\r[%s] %5.1f%%  %.2f Msamples/s  elapsed %s  ETA %s   ", bar.c_str(),
-                     100 * fraction, rate / 1e6, seconds(elapsed).c_str(), seconds(eta).c_str());
+                     100 * fraction, rate / 1e6, duration_text(elapsed).c_str(),
+                     duration_text(eta).c_str());
         std::fflush(stderr);
     } else {
         const int decile = int(fraction * 10);
         if (decile > m_last_decile) {
             m_last_decile = decile;
             std::fprintf(stderr, "lpe-render: %3d%%  %.2f Msamples/s  elapsed %s\n", decile * 10,
-                         rate / 1e6, seconds(elapsed).c_str());
+                         rate / 1e6, duration_text(elapsed).c_str());
         }
     }
 }
@@ -72,7 +61,7 @@ void ProgressBar::finish(std::int64_t samples, std::uint64_t rays) {
     std::fprintf(stderr,
                  "lpe-render: %lld samples, %llu rays in %s (%.2f Msamples/s, %.2f Mrays/s)\n",
                  static_cast<long long>(samples), static_cast<unsigned long long>(rays),
-                 seconds(elapsed).c_str(), double(samples) * mega, double(rays) * mega);
+                 duration_text(elapsed).c_str(), double(samples) * mega, double(rays) * mega);
 }
 
 }  // namespace lpe::app

@@ -46,13 +46,7 @@ void expect_near_mean(const RenderedFrame& frame,
 // Inside a closed surface of uniform emission E and albedo a, radiance is E / (1 - a) everywhere,
 // split by bounce: CO = E, C<RD>O = aE, C<RD>{k}O = a^k E.
 TEST(IntegratorTest, ClosedSphereOfUniformEmission) {
-    Scene scene;
-    Material m = testing::diffuse(0.5f);
-    m.emission = Rgb(1.0f);
-    m.double_sided = true;
-    scene.materials.push_back(m);
-    scene.meshes.push_back(testing::make_sphere({0, 0, 0}, 1, 24, 48, true, 0));
-    scene.camera = testing::look_at({0, 0, 0}, {0, 0, -1}, 1.0f);
+    const Scene scene = testing::make_emissive_sphere();
 
     for (IntegratorKind integrator : {IntegratorKind::Mis, IntegratorKind::Bsdf}) {
         RenderSettings s;

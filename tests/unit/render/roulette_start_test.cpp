@@ -33,13 +33,7 @@ std::vector<AovRequest> requests(const std::vector<std::pair<std::string, std::s
 // at most 0.95) ends about half the paths at each vertex from its start on: a start that biased
 // the estimate would move these means by far more than the bound.
 TEST(RouletteStartTest, EveryStartGivesTheSameExpectedImage) {
-    Scene scene;
-    Material m = testing::diffuse(0.5f);
-    m.emission = Rgb(1.0f);
-    m.double_sided = true;
-    scene.materials.push_back(m);
-    scene.meshes.push_back(testing::make_sphere({0, 0, 0}, 1, 24, 48, true, 0));
-    scene.camera = testing::look_at({0, 0, 0}, {0, 0, -1}, 1.0f);
+    const Scene scene = testing::make_emissive_sphere();
     const std::vector<AovRequest> aovs = requests({{"one", "C<RD>O"},
                                                    {"two", "C<RD><RD>O"},
                                                    {"four", "C<RD>{4}O"},

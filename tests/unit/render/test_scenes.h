@@ -116,6 +116,19 @@ inline Material emitter(Rgb emission, bool is_light) {
 /// A small room: diffuse walls (one labelled "red"), an area light under the ceiling labelled
 /// "key", a glossy sphere, a glass sphere, a coated box, a sheen sphere, an emissive box (O)
 /// and a point light; a constant environment seen through the open front.
+// Inside a closed double-sided sphere of uniform emission 1 and albedo 1/2, seen from its
+// centre: the light of the paths with k bounces is 2^-k, analytically.
+inline Scene make_emissive_sphere() {
+    Scene scene;
+    Material m = diffuse(0.5f);
+    m.emission = Rgb(1.0f);
+    m.double_sided = true;
+    scene.materials.push_back(m);
+    scene.meshes.push_back(make_sphere({0, 0, 0}, 1, 24, 48, true, 0));
+    scene.camera = look_at({0, 0, 0}, {0, 0, -1}, 1.0f);
+    return scene;
+}
+
 inline Scene make_room() {
     Scene scene;
     scene.materials.push_back(diffuse(0.7f));  // 0 walls
