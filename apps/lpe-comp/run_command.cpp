@@ -295,7 +295,6 @@ bool check_over_log(const PathLog& log,
 }
 
 std::vector<Diagnostic> write_text(const std::string& path, const std::string& text) {
-    const fs::path target(path);
     if (const std::optional<std::string> problem = output_path_problem(path)) {
         return {Diagnostic{Severity::Error, ErrorKind::BadFile, path + ": " + *problem, {}, {}}};
     }
@@ -308,15 +307,8 @@ std::vector<Diagnostic> write_text(const std::string& path, const std::string& t
                 Diagnostic{Severity::Error, ErrorKind::BadFile, path + ": cannot write", {}, {}}};
         }
     }
-    std::error_code ec;
-    fs::rename(temporary, target, ec);
-    if (ec) {
-        fs::remove(temporary, ec);
-        return {Diagnostic{Severity::Error,
-                           ErrorKind::BadFile,
-                           path + ": cannot rename into place: " + ec.message(),
-                           {},
-                           {}}};
+    if (const std::optional<std::string> why = move_into_place(temporary, path)) {
+        return {Diagnostic{Severity::Error, ErrorKind::BadFile, path + ": " + *why, {}, {}}};
     }
     return {};
 }

@@ -196,7 +196,6 @@ std::vector<Diagnostic> write_png(const std::string& path, const Rgb8Image& imag
     }
     LPE_CHECK_EQ(image.rgb.size(), std::size_t(3) * image.width * image.height);
 
-    const std::filesystem::path target(path);
     if (const std::optional<std::string> problem = output_path_problem(path)) {
         return std::vector<Diagnostic>{bad_file(path + ": " + *problem)};
     }
@@ -207,11 +206,8 @@ std::vector<Diagnostic> write_png(const std::string& path, const Rgb8Image& imag
         std::filesystem::remove(temporary, ec);
         return failure(*why);
     }
-    std::filesystem::rename(temporary, target, ec);
-    if (ec) {
-        const std::string why = ec.message();
-        std::filesystem::remove(temporary, ec);
-        return failure("cannot rename the finished file into place: " + why);
+    if (const std::optional<std::string> why = move_into_place(temporary, path)) {
+        return failure(*why);
     }
     return {};
 }

@@ -137,20 +137,13 @@ std::optional<std::string> write_exr_image(const std::string& path,
     if (const std::optional<std::string> problem = output_path_problem(path)) {
         return problem;
     }
-    const std::filesystem::path target(path);
     const std::filesystem::path temporary = temporary_output_path(path, ".partial.exr");
     if (const std::optional<std::string> problem = write_pixels(temporary, image, progress)) {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
         return "cannot write: " + *problem;
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary, target, ec);
-    if (ec) {
-        std::filesystem::remove(temporary, ec);
-        return "cannot rename the finished file into place: " + ec.message();
-    }
-    return std::nullopt;
+    return move_into_place(temporary, path);
 }
 
 }  // namespace lpe::exr

@@ -22,4 +22,16 @@ std::filesystem::path temporary_output_path(const std::string& path, const std::
            / ("." + target.filename().string() + "." + std::to_string(::getpid()) + suffix);
 }
 
+std::optional<std::string> move_into_place(const std::filesystem::path& temporary,
+                                           const std::string& path) {
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (!ec) {
+        return std::nullopt;
+    }
+    const std::string why = ec.message();
+    std::filesystem::remove(temporary, ec);
+    return "cannot rename the finished file into place: " + why;
+}
+
 }  // namespace lpe

@@ -114,7 +114,6 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
         return {log_error(path, "cannot write: out of memory")};
     }
 
-    const std::filesystem::path target(path);
     if (const std::optional<std::string> problem = output_path_problem(path)) {
         return {log_error(path, *problem)};
     }
@@ -132,11 +131,8 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
             return {log_error(path, "cannot write: " + std::string(std::strerror(errno)))};
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary, target, ec);
-    if (ec) {
-        std::filesystem::remove(temporary, ec);
-        return {log_error(path, "cannot rename the finished file into place: " + ec.message())};
+    if (const std::optional<std::string> why = move_into_place(temporary, path)) {
+        return {log_error(path, *why)};
     }
     return {};
 }

@@ -18,4 +18,9 @@ std::optional<std::string> output_path_problem(const std::string& path);
 /// output must not share one) and `suffix` (writers that pick a format by extension need it).
 std::filesystem::path temporary_output_path(const std::string& path, const std::string& suffix);
 
+/// Renames the finished `temporary` over `path`. On failure the temporary is removed and the
+/// reason returned ("cannot rename the finished file into place: ..."); nothing on success.
+std::optional<std::string> move_into_place(const std::filesystem::path& temporary,
+                                           const std::string& path);
+
 }  // namespace lpe
