@@ -60,6 +60,45 @@ std::string tagged_colour_space(const exr::ExrPart& part) {
     return "";
 }
 
+// A data window [x0, x1) x [y0, y1) in the file's pixel coordinates.
+struct Window {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
+// The window that holds every part's data window. Parts may each have their own (Arnold's
+// autocrop writes each AOV's bounding box); Nuke reads them into the union, and so does lpe.
+Window union_window(const std::vector<exr::ExrPart>& parts) {
+    Window w{parts.front().x0, parts.front().y0, parts.front().x1, parts.front().y1};
+    for (const exr::ExrPart& part : parts) {
+        w.x0 = std::min(w.x0, part.x0), w.y0 = std::min(w.y0, part.y0);
+        w.x1 = std::max(w.x1, part.x1), w.y1 = std::max(w.y1, part.y1);
+    }
+    return w;
+}
+
+// Copies channel `c` of `part` into `target`, `stride` floats a pixel over `window`'s rows;
+// what lies outside the part's own window is left as it is (zero).
+void place_channel(const exr::ExrPart& part,
+                   std::size_t c,
+                   const Window& window,
+                   float* target,
+                   std::size_t stride) {
+    const std::size_t n = part.channels.size();
+    const std::size_t part_width = std::size_t(part.x1 - part.x0);
+    for (int y = part.y0; y < part.y1; ++y) {
+        const float* from = part.pixels.data() + std::size_t(y - part.y0) * part_width * n + c;
+        float* to = target
+                    + (std::size_t(y - window.y0) * std::size_t(window.width())
+                       + std::size_t(part.x0 - window.x0))
+                          * stride;
+        for (std::size_t x = 0; x < part_width; ++x) {
+            to[x * stride] = from[x * n];
+        }
+    }
+}
+
 }  // namespace
 
 const ExrLayer* LayersImage::find(const std::string& name) const {
@@ -96,6 +135,7 @@ std::vector<Diagnostic> write_layers_exr(const std::string& path,
     }
     const int channels = int(names.size());
     exr::ExrImage out;
+    out.full_x0 = image.frame.full_x0, out.full_y0 = image.frame.full_y0;
     out.full_width = image.frame.full_width, out.full_height = image.frame.full_height;
     out.x0 = image.frame.x0, out.y0 = image.frame.y0;
     out.x1 = image.frame.x0 + width, out.y1 = image.frame.y0 + height;
@@ -150,15 +190,31 @@ std::vector<Diagnostic> write_layers_exr(const std::string& path,
 Expected<LayersImage> read_layers_exr(const std::string& path) {
     std::vector<exr::ExrPart> parts;
     if (const std::optional<std::string> why = exr::read_exr_parts(path, parts)) {
-        return file_error(path, "cannot read as an EXR image: " + *why);
+        return file_error(path, *why);
     }
     if (parts.empty()) {
         return file_error(path, "holds no image");
     }
+    for (const exr::ExrPart& part : parts) {
+        if (part.deep) {
+            return file_error(path,
+                              "is a deep image; lpe reads flat layers (a path log holds "
+                              "the deep data)");
+        }
+    }
     const exr::ExrPart& first = parts.front();
-    const int width = first.x1 - first.x0, height = first.y1 - first.y0;
+    const Window window = union_window(parts);
+    // Parts far apart (or a damaged header) may span more than any frame: refuse it before
+    // allocating (2^31 floats, as the reader refuses a part).
+    if (double(window.width()) * double(window.height()) * 3.0 > double(std::size_t(1) << 31)) {
+        return file_error(path, "the parts' data windows span " + std::to_string(window.width())
+                                    + "x" + std::to_string(window.height())
+                                    + " pixels, too large to read");
+    }
+    const int width = window.width(), height = window.height();
     LayersImage result;
-    result.frame = Frame{first.full_width, first.full_height, first.x0, first.y0};
+    result.frame = Frame{first.full_width, first.full_height, window.x0,
+                         window.y0,        first.full_x0,     first.full_y0};
     result.colour_space = tagged_colour_space(first);
     if (const auto samples = first.ints.find("lpe:samples"); samples != first.ints.end()) {
         result.samples = samples->second;
@@ -171,16 +227,6 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
 
     for (std::size_t index = 0; index < parts.size(); ++index) {
         const exr::ExrPart& part = parts[index];
-        if (part.deep) {
-            return file_error(path,
-                              "is a deep image; lpe reads flat layers (a path log holds "
-                              "the deep data)");
-        }
-        if (part.x0 != first.x0 || part.y0 != first.y0 || part.x1 != first.x1
-            || part.y1 != first.y1) {
-            return file_error(
-                path, "part " + std::to_string(index) + " has another data window than part 0");
-        }
         result.skipped.insert(result.skipped.end(), part.set_aside.begin(), part.set_aside.end());
         // A multi-part file may name a part and leave its channels bare (R G B).
         const std::string prefix = index > 0 ? part.name : "";
@@ -196,10 +242,8 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
             const int k = component(suffix);
             const bool is_alpha = layer.empty() && (suffix == "A" || suffix == "a");
             if (is_alpha) {
-                result.alpha.resize(std::size_t(width) * height);
-                for (std::size_t p = 0; p < result.alpha.size(); ++p) {
-                    result.alpha[p] = part.pixels[p * nchannels + c];
-                }
+                result.alpha.assign(std::size_t(width) * height, 0.0f);
+                place_channel(part, c, window, result.alpha.data(), 1);
                 continue;
             }
             if (k < 0) {
@@ -221,9 +265,7 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
                 it->second.second |= 1 << k;
                 target = &it->second.first.image;
             }
-            for (std::size_t p = 0; p < target->pixel_count(); ++p) {
-                target->rgb[3 * p + k] = part.pixels[p * nchannels + c];
-            }
+            place_channel(part, c, window, target->rgb.data() + k, 3);
         }
     }
     if (!(beauty_found[0] && beauty_found[1] && beauty_found[2])) {
@@ -262,6 +304,25 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
         result.layers.push_back(std::move(layer));
     }
     return result;
+}
+
+RgbImage in_display_window(const RgbImage& image, const Frame& frame) {
+    RgbImage shown(frame.full_width, frame.full_height);
+    // The rows and columns both windows hold, in the display window's coordinates.
+    const int x0 = std::max(frame.x0, frame.full_x0) - frame.full_x0;
+    const int x1 =
+        std::min(frame.x0 + image.width, frame.full_x0 + frame.full_width) - frame.full_x0;
+    const int y0 = std::max(frame.y0, frame.full_y0) - frame.full_y0;
+    const int y1 =
+        std::min(frame.y0 + image.height, frame.full_y0 + frame.full_height) - frame.full_y0;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            const float* from =
+                image.pixel(x + frame.full_x0 - frame.x0, y + frame.full_y0 - frame.y0);
+            std::copy_n(from, 3, shown.pixel(x, y));
+        }
+    }
+    return shown;
 }
 
 Frame log_frame(const PathLogInfo& info) {

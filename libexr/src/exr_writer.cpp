@@ -38,7 +38,9 @@ void set_exr_threads(int threads) {
 namespace {
 
 Imf::Header make_header(const ExrImage& image) {
-    const Imath::Box2i display({0, 0}, {image.full_width - 1, image.full_height - 1});
+    const Imath::Box2i display(
+        {image.full_x0, image.full_y0},
+        {image.full_x0 + image.full_width - 1, image.full_y0 + image.full_height - 1});
     const Imath::Box2i data({image.x0, image.y0}, {image.x1 - 1, image.y1 - 1});
     Imf::Header header(display, data, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y,
                        Imf::ZIP_COMPRESSION);

@@ -16,10 +16,13 @@
 
 namespace lpe::comp {
 
-/// Where a window of pixels sits in its frame.
+/// Where a window of pixels sits in its frame, in the EXR's pixel coordinates: the frame is the
+/// display window, the window the data window. The window may stick out of the frame
+/// (overscan) or cover part of it (a crop).
 struct Frame {
-    int full_width = 0, full_height = 0;
-    int x0 = 0, y0 = 0;  ///< the window's top-left corner in the frame
+    int full_width = 0, full_height = 0;  ///< the display window's size
+    int x0 = 0, y0 = 0;                   ///< the data window's top-left corner
+    int full_x0 = 0, full_y0 = 0;         ///< the display window's top-left corner
 };
 
 struct ExrLayer {
@@ -53,7 +56,15 @@ std::vector<Diagnostic> write_layers_exr(const std::string& path,
 
 /// Reads any multi-layer EXR: the beauty from R G B (A), a layer from every NAME.R NAME.G NAME.B
 /// triple (also .r/.red and multi-part files whose parts are named), expressions from lpe:aov:*.
+/// The frame is the file's display and data windows. Parts with data windows of their own (as
+/// Arnold's autocrop writes them) are placed in the union of the windows, zero outside their
+/// own. Channels that are not colour (uint ids, subsampled, lone ones) are listed in `skipped`.
 Expected<LayersImage> read_layers_exr(const std::string& path);
+
+/// `image` (the data window's pixels) as the frame shows it: the display window, black where the
+/// data window has no pixels (a crop), without what lies outside (overscan). Nuke's viewer and
+/// the previews of an EXR input show this.
+RgbImage in_display_window(const RgbImage& image, const Frame& frame);
 
 /// A log's window as a Frame, and a log image (sums over the samples) as means per pixel.
 Frame log_frame(const PathLogInfo& info);

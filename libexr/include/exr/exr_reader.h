@@ -11,6 +11,7 @@ namespace lpe::exr {
 
 struct ExrPart {
     std::string name;                     ///< the part's `name` attribute ("" when it has none)
+    int full_x0 = 0, full_y0 = 0;         ///< the display window's top-left corner
     int full_width = 0, full_height = 0;  ///< the display window's size
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;   ///< the data window [x0, x1) x [y0, y1)
     bool deep = false;                    ///< a deep part: no pixels read
@@ -25,7 +26,9 @@ struct ExrPart {
     std::optional<std::vector<float>> chromaticities;  ///< red, green, blue, white (x, y) each
 };
 
-/// Reads every part of the file. Returns why it cannot (not an EXR, damaged, truncated), or
+/// Reads every part of the file (a tiled or mipmapped part: its full-resolution level). Returns
+/// why it cannot, as one phrase to follow the file's name ("is truncated: rows 37 to 63 of part
+/// 0 are missing (the file ends at byte 600)"; also missing, empty, not an EXR, damaged), or
 /// nothing.
 std::optional<std::string> read_exr_parts(const std::string& path, std::vector<ExrPart>& parts);
 

@@ -13,7 +13,8 @@
 namespace lpe::exr {
 
 struct ExrImage {
-    int full_width = 0, full_height = 0;  ///< the display window, from (0, 0)
+    int full_x0 = 0, full_y0 = 0;         ///< the display window's top-left corner
+    int full_width = 0, full_height = 0;  ///< the display window's size
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;   ///< the data window [x0, x1) x [y0, y1)
     std::vector<std::string> channels;    ///< names, in the order of `pixels`
     /// The data window's rows, top to bottom, channels.size() values a pixel.

@@ -22,4 +22,7 @@ lpe_add_comp_gtest(comp_file_test SOURCES comp_file_test.cpp LIBS lpe::comp LABE
 # Foreign files are written with OpenImageIO and with OpenEXR directly (parts, deep, primaries).
 lpe_add_comp_gtest(layers_exr_test SOURCES layers_exr_test.cpp
     LIBS lpe::comp OpenImageIO::OpenImageIO OpenEXR::OpenEXR LABELS unit)
+# Other renderers' EXRs, written with OpenEXR: windows, parts, uint channels, tiles, truncation.
+lpe_add_comp_gtest(exr_inputs_test SOURCES exr_inputs_test.cpp
+    LIBS lpe::comp OpenEXR::OpenEXR LABELS unit)
 lpe_add_comp_gtest(energy_report_test SOURCES energy_report_test.cpp LIBS lpe::comp LABELS unit)
