@@ -236,7 +236,9 @@ int run_exr_check(const CheckArgs& args, const GlobalOptions& options) {
             }
         }
     }
-    const comp::SumCheck sum = comp::check_sum(parts, image->beauty);
+    comp::SumCheck sum = comp::check_sum(parts, image->beauty);
+    // The pixel in the file's own coordinates (EXR's, y down), not the data window's.
+    sum.worst_x += image->frame.x0, sum.worst_y += image->frame.y0;
     bool ok = sum.within(args.tolerance);
     std::ostream& out = options.json ? std::cerr : std::cout;
     out << args.input << ": " << image->beauty.width << "x" << image->beauty.height << ", "

@@ -160,6 +160,21 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
     if (input.colour_space.empty()) {
         input.colour_space = input.image.colour_space;
     }
+    const comp::Frame& frame = input.image.frame;
+    if (frame.x0 != frame.full_x0 || frame.y0 != frame.full_y0
+        || input.image.beauty.width != frame.full_width
+        || input.image.beauty.height != frame.full_height) {
+        auto box = [](int x0, int y0, int w, int h) {
+            return "(" + std::to_string(x0) + ", " + std::to_string(y0) + ") to ("
+                   + std::to_string(x0 + w - 1) + ", " + std::to_string(y0 + h - 1) + ")";
+        };
+        input.notes.push_back(
+            "the data window "
+            + box(frame.x0, frame.y0, input.image.beauty.width, input.image.beauty.height)
+            + " is not the display window "
+            + box(frame.full_x0, frame.full_y0, frame.full_width, frame.full_height)
+            + ": the EXRs keep both, the previews show the display window");
+    }
     if (!input.image.skipped.empty()) {
         std::string list;
         for (const std::string& s : input.image.skipped) {
@@ -624,7 +639,11 @@ int run(const RunArgs& args, const GlobalOptions& options) {
         ungraded.push_back(&l.image);
     }
     // In the working space too: a conversion must not break the sum (OCIO's matrices are linear).
-    const comp::SumCheck sum = comp::check_sum(ungraded, input->image.beauty);
+    comp::SumCheck sum = comp::check_sum(ungraded, input->image.beauty);
+    if (!from_log) {
+        // The pixel in the file's own coordinates (EXR's, y down), not the data window's.
+        sum.worst_x += input->image.frame.x0, sum.worst_y += input->image.frame.y0;
+    }
     if (spec.partition) {
         const bool sum_ok = sum.within(spec.tolerance);
         outcome.passed &= sum_ok;
@@ -703,7 +722,11 @@ int run(const RunArgs& args, const GlobalOptions& options) {
         std::vector<comp::ContactTile> tiles;
         auto picture = [&](const std::string& name, const std::string& caption,
                            const std::string& description, const comp::RgbImage& image) {
-            Expected<comp::Rgb8Image> display = colour->to_display(image, spec.display, spec.view);
+            // An EXR's previews show its display window, as Nuke does; a log's show the window
+            // it was rendered for, as they always have.
+            Expected<comp::Rgb8Image> display = colour->to_display(
+                from_log ? image : comp::in_display_window(image, input->image.frame), spec.display,
+                spec.view);
             if (!display) {
                 append(display.errors());
                 return;

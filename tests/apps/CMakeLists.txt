@@ -347,6 +347,12 @@ lpe_run_cli_test(run_from_exr_missing_layer 2
     $<TARGET_FILE:lpe-comp> run ${COMPS}/from_exr.toml --exr run_out/layers.exr -o run_never)
 set_tests_properties(cli.run_from_exr cli.run_from_exr_missing_layer PROPERTIES
                      FIXTURES_REQUIRED "run_log;run_foreign;run_outputs")
+# Other renderers' windows (oiiotool writes them): a moved display window, overscan and a crop
+# survive run into layers.exr and comp.exr, previews show the display window; a truncated file
+# is refused in one line.
+add_test(NAME cli.run_exr_windows
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exr_windows.sh $<TARGET_FILE:lpe-comp>)
+set_tests_properties(cli.run_exr_windows PROPERTIES LABELS "diagnostics")
 # Bad comp files: the message names the line and column, nothing is written.
 lpe_cli_test(run_bad_expression 2 run ${COMPS}/bad_expression.toml --log run.lpl -o run_never)
 lpe_cli_test(run_unknown_key 2 run ${COMPS}/unknown_key.toml --log run.lpl -o run_never)
