@@ -97,11 +97,7 @@ int run_eval(const EvalArgs& args, const GlobalOptions& options) {
     }
     const std::vector<LogValue> beauty = log_beauty(*log);
     const double beauty_luminance = total_luminance(beauty);
-    const std::vector<LogAov> results = [&] {
-        ProgressLine line("evaluating " + std::to_string(pointers.size()) + " layers",
-                          options.progress);
-        return evaluate_log(*log, pointers, 0, line.callback());
-    }();
+    const std::vector<LogAov> results = evaluate_log_shown(*log, pointers, options.progress);
     std::vector<comp::ExrLayer> layers;
     for (std::size_t i = 0; i < named.size(); ++i) {
         const std::string& source = sources[i];

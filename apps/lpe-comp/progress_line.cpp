@@ -46,7 +46,9 @@ std::string progress_text(const std::string& what,
     std::snprintf(percent, sizeof percent, "%3d%%", int(fraction * 100));
     text += percent;
     text += "  elapsed " + duration_text(elapsed_seconds);
-    if (fraction > 0 && fraction < 1) {
+    // No ETA from the first few per cent: a step's set-up (allocating and zeroing its images)
+    // comes before its first unit of work, and an estimate from it alone is many times too high.
+    if (fraction >= 0.05 && fraction < 1) {
         text += "  ETA " + duration_text(elapsed_seconds * (1 - fraction) / fraction);
     }
     return text;
@@ -118,6 +120,17 @@ void ProgressLine::update(std::uint64_t done, std::uint64_t total) {
 Expected<PathLog> read_path_log_shown(const std::string& path, ProgressMode mode) {
     ProgressLine line("reading " + path, mode);
     return read_path_log(path, 0, line.callback());
+}
+
+std::vector<LogAov> evaluate_log_shown(const PathLog& log,
+                                       const std::vector<const CompiledExpression*>& expressions,
+                                       ProgressMode mode) {
+    const KeyVerdicts verdicts = [&] {
+        ProgressLine line("certifying " + std::to_string(log.keys.size()) + " keys", mode);
+        return KeyVerdicts(log, expressions, 0, line.callback());
+    }();
+    ProgressLine line("evaluating " + std::to_string(expressions.size()) + " layers", mode);
+    return evaluate_log(log, verdicts, 0, line.callback());
 }
 
 }  // namespace lpe::app

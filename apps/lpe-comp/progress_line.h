@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace lpe::app {
 
@@ -57,5 +58,12 @@ private:
 
 /// read_path_log with a progress line, "reading PATH": every subcommand that reads a log.
 Expected<PathLog> read_path_log_shown(const std::string& path, ProgressMode mode);
+
+/// evaluate_log with progress lines: "certifying N keys", then "evaluating M layers" (the first
+/// can take as long as the second on a log with many keys, and would leave the second's first
+/// ETA far too high if it were not counted).
+std::vector<LogAov> evaluate_log_shown(const PathLog& log,
+                                       const std::vector<const CompiledExpression*>& expressions,
+                                       ProgressMode mode);
 
 }  // namespace lpe::app

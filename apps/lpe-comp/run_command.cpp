@@ -112,11 +112,7 @@ std::optional<Input> read_input(const comp::CompSpec& spec,
         for (const CompiledExpression& c : compiled) {
             pointers.push_back(&c);
         }
-        std::vector<LogAov> certified = [&] {
-            ProgressLine line("evaluating " + std::to_string(pointers.size()) + " layers",
-                              options.progress);
-            return evaluate_log(*input.log, pointers, 0, line.callback());
-        }();
+        std::vector<LogAov> certified = evaluate_log_shown(*input.log, pointers, options.progress);
         for (std::size_t i = 0; i < layers.size(); ++i) {
             layers[i].image = comp::log_image(info, certified[i].image);
             certified[i].image = {};  // the report needs its totals only

@@ -23,7 +23,8 @@ void add(LogValue& sum, const LogValue& v) {
 
 KeyVerdicts::KeyVerdicts(const PathLog& log,
                          const std::vector<const CompiledExpression*>& expressions,
-                         int nthreads)
+                         int nthreads,
+                         const ProgressFn& progress)
     : m_n(expressions.size()),
       m_words((2 * m_n + 63) / 64),
       m_bits(log.keys.size() * m_words, 0),
@@ -44,6 +45,7 @@ KeyVerdicts::KeyVerdicts(const PathLog& log,
         }
         return v;
     });
+    ProgressCounter keys_done(progress, log.keys.size());
     parallel_ranges(log.keys.size(), 64, nthreads, [&](std::size_t begin, std::size_t end) {
         std::vector<KeyEvaluator>& evaluator = evaluators.local();
         for (std::size_t k = begin; k < end; ++k) {
@@ -56,7 +58,9 @@ KeyVerdicts::KeyVerdicts(const PathLog& log,
                 }
             }
         }
+        keys_done.add(end - begin);
     });
+    keys_done.finish();
     for (std::size_t t = m_n; t < 2 * m_n; ++t) {
         m_unsure_mask[t / 64] |= std::uint64_t(1) << (t % 64);
     }

@@ -154,7 +154,7 @@ set_tests_properties(cli.log_eval_require_exact PROPERTIES FIXTURES_REQUIRED sma
 # ending at 100 %. A bad --progress value is a usage error.
 add_test(NAME cli.log_eval_progress
          COMMAND bash ${EXPECT} 0
-                 "re:reading small.lpl +[0-9]+%.*reading small.lpl +100%.*evaluating 1 layers +100%.*writing progress_layers.exr +100%"
+                 "re:reading small.lpl +[0-9]+%.*reading small.lpl +100%.*certifying [0-9]+ keys +100%.*evaluating 1 layers +100%.*writing progress_layers.exr +100%"
                  $<TARGET_FILE:lpe-comp> --progress always eval small.lpl --aov lighting
                  -o progress_layers.exr)
 add_test(NAME cli.log_eval_bad_progress

@@ -116,12 +116,13 @@ struct LogAov {
 /// takes the key (Yes), leaves it (No) or cannot tell from the key alone (Ambiguous). Keys are
 /// certified in parallel on up to `nthreads` threads (0: all cores); the table does not depend
 /// on the thread count. Evaluation and the energy report share one table, so no key is
-/// certified twice.
+/// certified twice. `progress` counts the keys certified.
 class KeyVerdicts {
 public:
     KeyVerdicts(const PathLog& log,
                 const std::vector<const CompiledExpression*>& expressions,
-                int nthreads = 0);
+                int nthreads = 0,
+                const ProgressFn& progress = {});
 
     std::size_t expressions() const { return m_n; }
     Verdict verdict(std::size_t key, std::size_t expression) const {
