@@ -47,13 +47,23 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // Each thread has its own counters, so counting adds no shared cache line to the hot path.
 // While g_time_calls is set, the wrappers also add up the TSC ticks spent inside Embree.
 
+// One query as the renderer asked it, for replaying the renderer's own rays without the
+// renderer (ray_rate_ratio's phase 5).
+struct RecordedRay {
+    Vec3 origin, direction;
+    float t_min, t_max;
+    bool occlusion;
+};
+
 struct alignas(64) ThreadRays {
     std::atomic<std::uint64_t> intersect{0};
     std::atomic<std::uint64_t> occluded{0};
     std::atomic<std::uint64_t> ticks{0};
+    std::vector<RecordedRay> recorded;  ///< while g_record_rays is set, this thread's queries
 };
 
 std::atomic<bool> g_time_calls{false};
+std::atomic<bool> g_record_rays{false};
 
 std::mutex g_rays_mutex;
 std::vector<std::unique_ptr<ThreadRays>> g_rays;  // one per thread that ever traced; never freed
@@ -116,10 +126,22 @@ void __real_rtcIntersect1(RTCScene scene, RTCIntersectContext* context, RTCRayHi
 void __real_rtcOccluded1(RTCScene scene, RTCIntersectContext* context, RTCRay* ray);
 
 void __wrap_rtcIntersect1(RTCScene scene, RTCIntersectContext* context, RTCRayHit* rayhit) {
+    if (g_record_rays.load(std::memory_order_relaxed)) {
+        const RTCRay& r = rayhit->ray;
+        thread_rays().recorded.push_back(
+            {{r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, r.tnear, r.tfar, false});
+    }
     counted(&ThreadRays::intersect, [&] { __real_rtcIntersect1(scene, context, rayhit); });
 }
 
 void __wrap_rtcOccluded1(RTCScene scene, RTCIntersectContext* context, RTCRay* ray) {
+    if (g_record_rays.load(std::memory_order_relaxed)) {
+        thread_rays().recorded.push_back({{ray->org_x, ray->org_y, ray->org_z},
+                                          {ray->dir_x, ray->dir_y, ray->dir_z},
+                                          ray->tnear,
+                                          ray->tfar,
+                                          true});
+    }
     counted(&ThreadRays::occluded, [&] { __real_rtcOccluded1(scene, context, ray); });
 }
 }
@@ -198,29 +220,33 @@ RandomRays random_rays(const lpe::render::Scene& scene) {
     return rays;
 }
 
-// The cornell scene's BVH, built once by RayTracer::create as render() builds it, and its rays.
+// A scene's BVH, built once by RayTracer::create as render() builds it, and its rays.
 struct RawFixture {
     std::shared_ptr<lpe::render::RayTracer> tracer;
     RandomRays rays;
 };
 
-const RawFixture* raw_fixture() {
-    static const std::unique_ptr<RawFixture> fixture = []() -> std::unique_ptr<RawFixture> {
-        const lpe::render::Scene* scene = example_scene("cornell");
-        if (scene == nullptr) {
-            return nullptr;
-        }
-        auto tracer = lpe::render::RayTracer::create(*scene, 1);
-        if (!tracer) {
-            std::fprintf(stderr, "render_bench: %s\n", tracer.errors().front().message.c_str());
-            return nullptr;
-        }
-        auto f = std::make_unique<RawFixture>();
-        f->tracer = *tracer;
-        f->rays = random_rays(*scene);
-        return f;
-    }();
-    return fixture.get();
+const RawFixture* raw_fixture(const std::string& name) {
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<RawFixture>> fixtures;
+    std::lock_guard<std::mutex> lock(mutex);
+    auto found = fixtures.find(name);
+    if (found != fixtures.end()) {
+        return found->second.get();
+    }
+    const lpe::render::Scene* scene = example_scene(name);
+    if (scene == nullptr) {
+        return nullptr;
+    }
+    auto tracer = lpe::render::RayTracer::create(*scene, 1);
+    if (!tracer) {
+        std::fprintf(stderr, "render_bench: %s\n", tracer.errors().front().message.c_str());
+        return nullptr;
+    }
+    auto f = std::make_unique<RawFixture>();
+    f->tracer = *tracer;
+    f->rays = random_rays(*scene);
+    return fixtures.emplace(name, std::move(f)).first->second.get();
 }
 
 void flush_denormals() {
@@ -248,6 +274,31 @@ std::uint64_t trace_occluded(const RawFixture& f, std::size_t first, std::uint64
                                       f.rays.segment_length[r]);
     }
     return blocked;
+}
+
+// Every thread's recorded queries, taken out of the counters (call it when no thread traces).
+std::vector<std::vector<RecordedRay>> take_recorded_rays() {
+    std::lock_guard<std::mutex> lock(g_rays_mutex);
+    std::vector<std::vector<RecordedRay>> lists;
+    for (const std::unique_ptr<ThreadRays>& t : g_rays) {
+        if (!t->recorded.empty()) {
+            lists.push_back(std::move(t->recorded));
+            t->recorded.clear();
+        }
+    }
+    return lists;
+}
+
+// Traces recorded queries in their order; returns the hits and blocked segments.
+std::uint64_t replay(const RawFixture& f, const std::vector<RecordedRay>& rays) {
+    flush_denormals();
+    std::uint64_t found = 0;
+    lpe::render::Hit hit;
+    for (const RecordedRay& r : rays) {
+        found += r.occlusion ? f.tracer->occluded(r.origin, r.direction, r.t_min, r.t_max)
+                             : f.tracer->intersect(r.origin, r.direction, r.t_min, r.t_max, hit);
+    }
+    return found;
 }
 
 lpe::render::RenderSettings settings_for(int size, int threads) {
@@ -338,7 +389,7 @@ void bm_render_setup(benchmark::State& state, const std::string& name) {
 
 // Raw RayTracer::intersect (rtcIntersect1) on the cornell BVH, incoherent rays; per thread.
 void bm_embree_intersect(benchmark::State& state) {
-    const RawFixture* f = raw_fixture();
+    const RawFixture* f = raw_fixture("cornell");
     if (f == nullptr) {
         state.SkipWithError("cannot build the cornell BVH");
         return;
@@ -359,7 +410,7 @@ void bm_embree_intersect(benchmark::State& state) {
 
 // Raw RayTracer::occluded (rtcOccluded1): segments between two random points of the room.
 void bm_embree_occluded(benchmark::State& state) {
-    const RawFixture* f = raw_fixture();
+    const RawFixture* f = raw_fixture("cornell");
     if (f == nullptr) {
         state.SkipWithError("cannot build the cornell BVH");
         return;
@@ -400,26 +451,30 @@ PhaseTime timed(Phase&& phase) {
             cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0};
 }
 
-// The ray-rate ratio, measured back to back in each iteration on cornell at 256x256 (mis, 4 spp,
+// The ray-rate ratio, measured back to back in each iteration on a scene at 256x256 (mis, 4 spp,
 // depth 8), all phases with the same thread count:
 //   1. render() of a 1x1 frame with 1 sample: the per-call setup;
 //   2. render() of the frame, counting its closest-hit and occlusion rays exactly;
 //   3. the same numbers of incoherent closest-hit and occlusion rays, raw, on the same BVH;
-//   4. render() again with the wrappers timing every Embree call (TSC), for Embree's share.
+//   4. render() again with the wrappers timing every Embree call (TSC), for Embree's share;
+//   5. render() once more with the wrappers recording every query, then those queries replayed
+//      in the same order on the same BVH, each thread its own: the renderer's rays without the
+//      renderer.
 // ratio = time 3 / time 2 = renderer rays/s : raw rays/s for the renderer's own mix of the two
-// kinds; ratio_cpu the same in process CPU time. The reported time is phase 2's (wall).
-void bm_ray_rate_ratio(benchmark::State& state, int threads) {
-    const lpe::render::Scene* scene = example_scene("cornell");
-    const RawFixture* f = raw_fixture();
+// kinds; ratio_cpu the same in process CPU time; ratio_own_rays_cpu = CPU time 5 / CPU time 2.
+// The reported time is phase 2's (wall).
+void bm_ray_rate_ratio(benchmark::State& state, const std::string& name, int threads) {
+    const lpe::render::Scene* scene = example_scene(name);
+    const RawFixture* f = raw_fixture(name);
     if (scene == nullptr || f == nullptr) {
-        state.SkipWithError("cannot load the cornell scene");
+        state.SkipWithError(("cannot load the " + name + " scene").c_str());
         return;
     }
     const int n = thread_count(threads);
     const lpe::render::RenderSettings settings = settings_for(256, threads);
     lpe::render::RenderSettings setup_settings = settings_for(1, threads);
     setup_settings.sample_end = 1;
-    PhaseTime setup, render, raw, timed_render;
+    PhaseTime setup, render, raw, timed_render, own_rays;
     double embree_s = 0;
     RayCount rays;
     for (auto _ : state) {
@@ -480,6 +535,28 @@ void bm_ray_rate_ratio(benchmark::State& state, int threads) {
         timed_render += t4;
         embree_s += double((rays_so_far() - timed_before).ticks) * t4.wall / double(c1 - c0);
 
+        // 5. A render that records its rays (not timed: recording costs), then the rays alone,
+        // each thread's list on a thread of its own (all lists on the calling thread for n = 1).
+        g_record_rays = true;
+        benchmark::DoNotOptimize(lpe::render::render(*scene, settings, {}, {}).has_value());
+        g_record_rays = false;
+        std::vector<std::vector<RecordedRay>> lists = take_recorded_rays();
+        own_rays += timed([&] {
+            std::vector<std::thread> workers;
+            for (std::size_t t = 1; t < lists.size() && n > 1; ++t) {
+                workers.emplace_back([&, t] { sink += replay(*f, lists[t]); });
+            }
+            for (std::size_t t = 0; t < lists.size(); ++t) {
+                if (t == 0 || n == 1) {
+                    sink += replay(*f, lists[t]);
+                }
+            }
+            for (std::thread& w : workers) {
+                w.join();
+            }
+        });
+        benchmark::DoNotOptimize(sink.load());
+
         state.SetIterationTime(render_time.wall);
         rays = rays + traced;
     }
@@ -489,6 +566,7 @@ void bm_ray_rate_ratio(benchmark::State& state, int threads) {
     state.counters["ratio"] = raw.wall / render.wall;
     state.counters["ratio_cpu"] = raw.cpu / render.cpu;
     state.counters["ratio_cpu_without_setup"] = raw.cpu / (render.cpu - setup.cpu);
+    state.counters["ratio_own_rays_cpu"] = own_rays.cpu / render.cpu;
     state.counters["setup_share"] = setup.wall / render.wall;
     // Time inside rtcIntersect1/rtcOccluded1 (TSC, so wall time) over the timed render's wall
     // time times n threads: how much of the renderer's work is tracing its own rays. Time the
@@ -585,13 +663,17 @@ void register_benchmarks() {
             ->Threads(threads)
             ->UseRealTime();
     }
-    for (int threads : {1, 0}) {
-        benchmark::RegisterBenchmark(threads == 1 ? "ray_rate_ratio/cornell/256/threads:1"
-                                                  : "ray_rate_ratio/cornell/256/threads:all",
-                                     bm_ray_rate_ratio, threads)
-            ->Unit(benchmark::kMillisecond)
-            ->UseManualTime()
-            ->Iterations(1);
+    // cornell, a closed room, is the reference; the gallery (2,172 triangles under an
+    // environment) is open, so many of its rays, the renderer's and the random ones, leave it.
+    for (const char* name : {"cornell", "gallery"}) {
+        for (int threads : {1, 0}) {
+            const std::string label = std::string("ray_rate_ratio/") + name + "/256"
+                                      + (threads == 1 ? "/threads:1" : "/threads:all");
+            benchmark::RegisterBenchmark(label.c_str(), bm_ray_rate_ratio, name, threads)
+                ->Unit(benchmark::kMillisecond)
+                ->UseManualTime()
+                ->Iterations(1);
+        }
     }
     for (int threads : {1, 0}) {
         benchmark::RegisterBenchmark(threads == 1 ? "log_overhead/cornell/128/threads:1"
