@@ -2,8 +2,9 @@
 # lpe-comp run on EXRs whose windows are not the usual (0, 0) to the frame's size, written by
 # oiiotool as another renderer would: a moved display window, overscan and a crop. layers.exr
 # and comp.exr keep both windows exactly, the layers still sum to the beauty, and the previews
-# show the display window, black where the file has no pixels. A truncated copy is refused in
-# one line that names the file once.
+# show the display window, black where the file has no pixels. Parts with data windows of their
+# own (an autocrop) are read into their union. A truncated copy is refused in one line that
+# names the file once.
 #   exr_windows.sh LPE_COMP
 set -euo pipefail
 comp=$(realpath "$1")
@@ -72,6 +73,25 @@ case_of overscan 48x24 -4-2 40x20+0+0 40x20 "0,0 lit" "39,19 lit"
 case_of crop 20x10 +4+2 40x20+0+0 40x20 "0,0 black" "4,2 lit" "23,11 lit" "24,11 black" "39,19 black"
 grep -q "note: the data window (4, 2) to (23, 11) is not the display window (0, 0) to (39, 19)" \
     crop.txt || fail "crop: the report does not say the windows differ"
+
+# Autocrop: one part per AOV, each with its own bounding box, as Arnold writes them; the beauty
+# (oiiotool's sum of the two) has the union of theirs. They are placed in the union, which the
+# outputs keep, and sum to the beauty.
+pattern() {  # NAME COLOUR SIZE ORIGIN
+    oiiotool --pattern "constant:color=$2" "$3" 3 --chnames R,G,B --origin "$4" \
+        --fullsize 12x10+0+0 --attrib oiio:subimagename "$1" -o "$1.exr"
+}
+pattern lighting 0.25,0.125,0.0625 4x4 +2+3
+pattern gi 0.5,0.25,0.125 8x5 +4+0
+oiiotool lighting.exr gi.exr --add --fullsize 12x10+0+0 --attrib oiio:subimagename rgba -o rgba.exr
+oiiotool rgba.exr lighting.exr gi.exr --siappendall -o autocrop.exr
+"$comp" check autocrop.exr --layer lighting --layer gi >autocrop_check.txt 2>&1 ||
+    fail "autocrop: check: $(cat autocrop_check.txt)"
+sed -e 's/^name = "a"/name = "lighting"/' -e 's/^name = "b"/name = "gi"/' comp.toml >autocrop.toml
+"$comp" run autocrop.toml --exr autocrop.exr -o autocrop >autocrop.txt || fail "autocrop: run failed"
+[[ "$(windows autocrop/layers.exr)" == "(2 0) - (11 6) (0 0) - (11 9) " ]] ||
+    fail "autocrop/layers.exr has windows $(windows autocrop/layers.exr)"
+echo "autocrop: parts placed in the union $(windows autocrop/layers.exr)"
 
 # Truncated: one line on stderr, the file named once, exit status 2.
 size=$(stat -c %s moved.exr)
