@@ -6,7 +6,7 @@ if(NOT LPE_BUILD_BENCH)
 endif()
 
 add_executable(deep_exr_compare deep_exr_compare.cpp)
-target_link_libraries(deep_exr_compare PRIVATE lpe::lpe OpenImageIO::OpenImageIO lpe_warnings)
+target_link_libraries(deep_exr_compare PRIVATE lpe::lpe OpenImageIO::OpenImageIO TBB::tbb lpe_warnings)
 
 # codec_study compares layouts and codecs for the log's pixel bands (docs/pathlog.md 3.12).
 # libdeflate is optional: without it the study measures zlib and zstd only.

@@ -7,8 +7,8 @@
 // alpha. The tables that give keys meaning (INFO, the vertex kinds, the key table) go into
 // string attributes, since a deep EXR has no other place for them.
 //
-// Prints one CSV row per format: size, the time to write it from a PathLog in memory and to
-// read it back into one (best of --repeat), and the checks: the round trip of keys and values,
+// Prints one CSV row per format: size, the CPU time to write it from a PathLog in memory and to
+// read it back into one (best of --repeat, on --threads threads), and the checks: the round trip of keys and values,
 // and the deep-to-flat sum against the log's beauty.
 #include "lpe/path_log.h"
 #include "lpe/path_notation.h"
@@ -17,14 +17,15 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -68,13 +69,20 @@ struct Result {
     double alpha_max_abs = 0;
 };
 
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// The process's CPU time (every thread's) of the best of `repeat` runs: on a shared machine a
+// wall clock also counts the time other processes had the core.
 double seconds_of(const std::function<void()>& work, int repeat) {
     double best = 1e30;
     for (int i = 0; i < repeat; ++i) {
-        const auto start = std::chrono::steady_clock::now();
+        const double start = cpu_seconds();
         work();
-        const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
-        best = std::min(best, took.count());
+        best = std::min(best, cpu_seconds() - start);
     }
     return best;
 }
@@ -185,6 +193,14 @@ void compare_entries(const PathLog& got, const PathLog& want, Result& r) {
     }
 }
 
+// The format version in an .lpl's signature ("LPELOG2\n"): '1' or '2'.
+char lpl_signature_version(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char signature[8] = {};
+    in.read(signature, sizeof signature);
+    return signature[6];
+}
+
 // The bytes of the .lpl that hold the tables: the signature and the INFO, KIND and KEYS
 // sections (each a 24-byte header, the compressed stream and one or two CRCs; docs/pathlog.md).
 std::size_t lpl_table_bytes(const std::string& path) {
@@ -209,7 +225,6 @@ std::size_t lpl_table_bytes(const std::string& path) {
 
 Result measure_lpl(const PathLog& log, const Options& o) {
     Result r;
-    r.format = "lpl-v1";
     const std::string path = o.out_dir + "/compare.lpl";
     r.write_seconds = seconds_of(
         [&] {
@@ -220,6 +235,9 @@ Result measure_lpl(const PathLog& log, const Options& o) {
         o.repeat);
     r.bytes = std::filesystem::file_size(path);
     r.table_bytes = lpl_table_bytes(path);
+    // Named by the version the writer of this build wrote (the signature's digit), whatever the
+    // version of the log it read.
+    r.format = std::string("lpl-v") + lpl_signature_version(path);
     PathLog back;
     r.read_seconds = seconds_of(
         [&] {
@@ -490,6 +508,10 @@ int main(int argc, char** argv) {
     }
     OIIO::attribute("threads", o.threads);
     OIIO::attribute("exr_threads", o.threads);
+    // The .lpl's writer and reader run their bands on oneTBB's threads: the same limit, so that
+    // both formats are timed on as many threads (one by default).
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    std::size_t(o.threads));
     if (!o.verify_reference.empty()) {
         return verify(o.verify_reference, o.verify_candidate);
     }

@@ -2,8 +2,8 @@
 """Turn the CSVs of results/log_size into the Markdown tables of docs/pathlog.md.
 
 Writes summary.md beside the CSVs: sizes, growth, target verdicts, certification, render and
-evaluation time, deep OpenEXR against .lpl, damage, other encodings, coarser keys, budgets
-and path lengths.
+evaluation time, deep OpenEXR against .lpl, damage, other encodings, band layouts and codecs,
+coarser keys, budgets and path lengths.
 Standard library only.
 """
 
@@ -163,8 +163,8 @@ def time_table(rows):
 
 
 def deep_table(deep):
-    wanted = ["size_cornell_s1024_d16_k4.lpl", "size_cornell_s1024_d8_k4.lpl",
-              "size_cornell_s1024_d16_kfull.lpl", "size_mirror_s1024_d16_k4.lpl"]
+    wanted = ["size_cornell_s1024_d16_k6.lpl", "size_cornell_s1024_d8_k6.lpl",
+              "size_cornell_s1024_d16_kfull.lpl", "size_mirror_s1024_d16_k6.lpl"]
     body = []
     for log in wanted:
         for r in deep:
@@ -193,6 +193,13 @@ def encoding_table(encoding):
     body = [[r["log"].replace(".lpl", ""), r["encoding"], r["payload_bytes_per_entry"],
              r["bytes_per_pixel"]] for r in encoding if "cornell" in r["log"]]
     return table(["log", "pixel-band encoding", "payload B/entry", "file B/px"], body)
+
+
+def codec_table(codec):
+    body = [[r["log"].replace(".lpl", ""), r["layout"], r["codec"], r["band_bytes_per_pixel"],
+             r["compress_cpu_s"], r["decompress_cpu_s"]] for r in codec if "cornell" in r["log"]]
+    return table(["log", "band layout", "codec", "band B/px", "compress CPU s",
+                  "decompress CPU s"], body)
 
 
 def key_study_table(key_study):
@@ -248,6 +255,7 @@ def main():
         ("Deep OpenEXR against .lpl", deep_table(read(r / "deep_exr.csv"))),
         ("Damage", corruption_table(read(r / "corruption.csv"))),
         ("Other encodings of the bands", encoding_table(read(r / "encoding.csv"))),
+        ("Band layouts and codecs (1 thread, best of 3)", codec_table(read(r / "codec.csv"))),
         ("Coarser keys, re-counted from the exact logs", key_study_table(
             read(r / "key_study.csv"))),
         ("Top-N budget per pixel (design key K = 4)", budget_table(read(r / "budget.csv"))),
