@@ -39,14 +39,23 @@ void PathLogTile::add_alpha(int x, int y, float coverage) {
 
 PathKeyCache::PathKeyCache(int k)
     : m_k(std::max(k, 0)), m_prefix_at{0}, m_prefix_ids(256, {0, kNoPrefix}), m_key_at{0} {
-    intern({0, 0, 0, 0});  // kCameraPrefix: no scattering vertex, no middle, no last vertex
+    add_prefix({0, 0, 0, 0});  // kCameraPrefix: no scattering vertex, no middle, no last vertex
+}
+
+PathKeyCache::Prefix PathKeyCache::add_prefix(const std::vector<KindId>& words) {
+    const std::size_t count = m_prefix_at.size() - 1;
+    LPE_CHECK(count < kNoPrefix - 1);  // ids must fit the maps' 64-bit keys
+    m_nodes.emplace_back();
+    m_prefix_words.insert(m_prefix_words.end(), words.begin(), words.end());
+    m_prefix_at.push_back(std::uint32_t(m_prefix_words.size()));
+    LPE_CHECK(m_prefix_at.back() == m_prefix_words.size());
+    return Prefix(count);
 }
 
 PathKeyCache::Prefix PathKeyCache::intern(const std::vector<KindId>& words) {
     // Equal prefixes get one id, so that a (prefix, emitter) pair is new exactly when its key
     // is new to the cache.
-    const std::size_t count = m_prefix_at.size() - 1;
-    if (2 * (count + 1) > m_prefix_ids.size()) {
+    if (2 * (m_interned + 1) > m_prefix_ids.size()) {
         std::vector<std::pair<std::uint32_t, Prefix>> ids(2 * m_prefix_ids.size(), {0, kNoPrefix});
         const std::size_t mask = ids.size() - 1;
         for (const auto& slot : m_prefix_ids) {
@@ -67,12 +76,8 @@ PathKeyCache::Prefix PathKeyCache::intern(const std::vector<KindId>& words) {
     for (std::size_t i = std::size_t(hash) & mask;; i = (i + 1) & mask) {
         auto& slot = m_prefix_ids[i];
         if (slot.second == kNoPrefix) {
-            LPE_CHECK(count < kNoPrefix - 1);  // ids must fit the maps' 64-bit keys
-            slot = {tag, Prefix(count)};
-            m_nodes.emplace_back();
-            m_prefix_words.insert(m_prefix_words.end(), words.begin(), words.end());
-            m_prefix_at.push_back(std::uint32_t(m_prefix_words.size()));
-            LPE_CHECK(m_prefix_at.back() == m_prefix_words.size());
+            slot = {tag, add_prefix(words)};
+            ++m_interned;
             return slot.second;
         }
         const std::uint32_t at = m_prefix_at[slot.second];
@@ -88,6 +93,13 @@ PathKeyCache::Prefix PathKeyCache::extend_new(Prefix prefix, KindId kind) {
     // up to K + 1 vertices; beyond, the first K, the kinds and length of the middle, the last.
     // The words are encode_key()'s: p, the p prefix kinds, m, the m middle kinds (sorted), the
     // middle length, the last kind + 1 (0 for an exact key).
+    //
+    // Only a prefix with a middle of two or more vertices can be reached from two different
+    // prefixes (two middles and last vertices can give one set of kinds): an exact prefix has
+    // exactly one parent, its words less the last kind, and so has a prefix with a middle of
+    // one vertex (the exact prefix of K + 1 vertices). A step not learned yet therefore leads to
+    // a new prefix unless the path is past K + 2 vertices, and only those prefixes are looked
+    // up by content (at max depth K + 2 or less, none is).
     const KindId* w = &m_prefix_words[m_prefix_at[prefix]];
     const std::size_t p = w[0];
     const KindId* first = w + 1;
@@ -98,16 +110,19 @@ PathKeyCache::Prefix PathKeyCache::extend_new(Prefix prefix, KindId kind) {
     const auto k = std::size_t(m_k);
     std::vector<KindId>& out = m_words;
     out.clear();
+    Prefix id = kNoPrefix;
     if (last_plus_one == 0 && p + 1 <= k + 1) {
         out.push_back(KindId(p + 1));
         out.insert(out.end(), first, first + p);
         out.push_back(kind);
         out.insert(out.end(), {0, 0, 0});
+        id = add_prefix(out);
     } else if (last_plus_one == 0) {
         // K + 2 vertices: the first K stay, the next is the middle, `kind` the last.
         out.push_back(KindId(k));
         out.insert(out.end(), first, first + k);
         out.insert(out.end(), {1, first[k], 1, KindId(kind + 1)});
+        id = add_prefix(out);
     } else {
         const auto last = KindId(last_plus_one - 1);
         const KindId* at = std::lower_bound(middle, middle + m, last);
@@ -122,8 +137,8 @@ PathKeyCache::Prefix PathKeyCache::extend_new(Prefix prefix, KindId kind) {
         }
         out.insert(out.end(), at, middle + m);
         out.insert(out.end(), {KindId(length + 1), KindId(kind + 1)});
+        id = intern(out);
     }
-    const Prefix id = intern(out);
     add_step(prefix, kind, false, id);
     return id;
 }
@@ -181,11 +196,21 @@ void PathKeyCache::begin(PathLogTile& tile) {
     m_pixel_first_entry = 0;
 }
 
+void PathKeyCache::sort_pixel() {
+    // While the pixel's entries are in the core's cache. The keys' states may point into them
+    // still, but no further contribution is the pixel's, and the next pixel's entries start past
+    // them.
+    auto& entries = m_tile->entries;
+    std::sort(entries.begin() + std::ptrdiff_t(m_pixel_first_entry), entries.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
 void PathKeyCache::start_pixel(int x, int y) {
     PathLogTile& tile = *m_tile;
     const std::size_t pixel =
         std::size_t(y - tile.y0) * std::size_t(tile.x1 - tile.x0) + std::size_t(x - tile.x0);
     LPE_CHECK(pixel >= m_current_pixel);
+    sort_pixel();
     // Pixels skipped since the current one (no contributions) get empty ranges.
     for (std::size_t p = m_current_pixel + 1; p <= pixel; ++p) {
         tile.pixel_begin[p] = tile.entries.size();
@@ -217,6 +242,7 @@ void PathKeyCache::add(
 }
 
 void PathKeyCache::finish() {
+    sort_pixel();
     // Closes the ranges of the last pixel and of any after it without contributions.
     for (std::size_t p = m_current_pixel + 1; p <= m_tile->pixel_count(); ++p) {
         m_tile->pixel_begin[p] = m_tile->entries.size();

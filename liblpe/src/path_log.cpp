@@ -15,21 +15,59 @@
 
 namespace lpe {
 
+namespace {
+
+// Copies pixel `local` of `tile` to window pixel p of the log, its cache's ids mapped to the log's
+// by `to_log`, in increasing log id. The tile's pixel is in increasing cache id, so it is in log
+// order already wherever its cache's ids are in the log's order (always, when one cache filled
+// the tiles in order); only the others are sorted, in `scratch`.
+void copy_pixel(const PathLogTile& tile,
+                std::size_t local,
+                const std::uint32_t* to_log,
+                std::size_t p,
+                PathLog& log,
+                std::vector<std::pair<std::uint32_t, LogValue>>& scratch) {
+    std::uint32_t* keys = log.entry_keys.data() + log.offsets[p];
+    LogValue* values = log.entry_values.data() + log.offsets[p];
+    const std::size_t begin = tile.pixel_begin[local];
+    const std::size_t n = tile.pixel_begin[local + 1] - begin;
+    bool in_order = true;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& [key, value] = tile.entries[begin + i];
+        keys[i] = to_log[key];
+        values[i] = value;
+        in_order = in_order && (i == 0 || keys[i - 1] < keys[i]);
+    }
+    if (in_order) {
+        return;
+    }
+    scratch.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        scratch.emplace_back(keys[i], values[i]);
+    }
+    std::sort(scratch.begin(), scratch.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = 0; i < n; ++i) {
+        keys[i] = scratch[i].first;
+        values[i] = scratch[i].second;
+    }
+}
+
+}  // namespace
+
 PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, int nthreads) {
     PathLog log;
     log.info = std::move(info);
     const std::size_t width = std::size_t(log.info.window_width());
     const std::size_t pixels = log.info.window_pixels();
     // Log ids by first appearance: tiles in order, each tile's keys in the order it first saw
-    // them. Each cache's ids map to log ids through an array; only a key a cache has not
-    // mapped yet is hashed (by its bytes, which the caches own), to find it if another cache
-    // has it already.
+    // them. Each cache's ids map to log ids through an array. A key one cache has not mapped yet
+    // is new to the log when that cache filled every tile (a one-thread render); otherwise it is
+    // hashed (by its bytes, which the caches own), to find it if another cache has it already.
     constexpr std::uint32_t kUnmapped = ~std::uint32_t(0);
     std::vector<const PathKeyCache*> caches;
     std::vector<std::vector<std::uint32_t>> to_log;  // per cache, per cache id
     std::vector<std::size_t> tile_cache(tiles.size(), 0);
-    std::unordered_map<std::string_view, std::uint32_t> ids;
-    std::vector<std::string_view> encoded;
     for (std::size_t t = 0; t < tiles.size(); ++t) {
         const PathLogTile& tile = tiles[t];
         if (tile.cache == nullptr) {
@@ -42,16 +80,30 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, in
             caches.push_back(tile.cache);
             to_log.emplace_back(tile.cache->key_count(), kUnmapped);
         }
+    }
+    std::unordered_map<std::string_view, std::uint32_t> ids;
+    std::vector<std::string_view> encoded;
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+        const PathLogTile& tile = tiles[t];
+        if (tile.cache == nullptr) {
+            continue;
+        }
         std::vector<std::uint32_t>& map = to_log[tile_cache[t]];
         for (const std::uint32_t key : tile.keys) {
-            if (map[key] == kUnmapped) {
-                const std::string_view bytes = tile.cache->key_bytes(key);
-                auto [it, inserted] = ids.try_emplace(bytes, std::uint32_t(encoded.size()));
-                if (inserted) {
-                    encoded.push_back(bytes);
-                }
-                map[key] = it->second;
+            if (map[key] != kUnmapped) {
+                continue;
             }
+            const std::string_view bytes = tile.cache->key_bytes(key);
+            if (caches.size() == 1) {
+                map[key] = std::uint32_t(encoded.size());
+                encoded.push_back(bytes);
+                continue;
+            }
+            auto [it, inserted] = ids.try_emplace(bytes, std::uint32_t(encoded.size()));
+            if (inserted) {
+                encoded.push_back(bytes);
+            }
+            map[key] = it->second;
         }
     }
     log.keys.resize(encoded.size());
@@ -83,32 +135,17 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, in
     log.entry_values.resize(log.offsets[pixels]);
     // Each pixel's entries in increasing log id (a tile holds each key once per pixel), rows in
     // parallel: every pixel has its own slice, so the result does not depend on the threads.
-    parallel_ranges(
-        std::size_t(log.info.window_height()), 1, nthreads,
-        [&](std::size_t row_begin, std::size_t row_end) {
-            std::vector<std::pair<std::uint32_t, LogValue>> pixel;
-            for (std::size_t p = row_begin * width; p < row_end * width; ++p) {
-                const auto [t, local] = by_pixel[p];
-                if (t == tiles.size()) {
-                    continue;
-                }
-                const PathLogTile& tile = tiles[t];
-                const std::vector<std::uint32_t>& map = to_log[tile_cache[t]];
-                pixel.clear();
-                for (std::size_t e = tile.pixel_begin[local]; e < tile.pixel_begin[local + 1];
-                     ++e) {
-                    pixel.emplace_back(map[tile.entries[e].first], tile.entries[e].second);
-                }
-                std::sort(pixel.begin(), pixel.end(),
-                          [](const auto& a, const auto& b) { return a.first < b.first; });
-                std::uint64_t out = log.offsets[p];
-                for (const auto& [key, value] : pixel) {
-                    log.entry_keys[out] = key;
-                    log.entry_values[out] = value;
-                    ++out;
-                }
-            }
-        });
+    parallel_ranges(std::size_t(log.info.window_height()), 1, nthreads,
+                    [&](std::size_t row_begin, std::size_t row_end) {
+                        std::vector<std::pair<std::uint32_t, LogValue>> scratch;
+                        for (std::size_t p = row_begin * width; p < row_end * width; ++p) {
+                            const auto [t, local] = by_pixel[p];
+                            if (t != tiles.size()) {
+                                copy_pixel(tiles[t], local, to_log[tile_cache[t]].data(), p, log,
+                                           scratch);
+                            }
+                        }
+                    });
     return log;
 }
 

@@ -31,7 +31,9 @@ struct PathLogTile {
     int x0, y0, x1, y1;
     const PathKeyCache* cache = nullptr;  ///< the cache that filled the tile; its ids are used
     std::vector<std::uint32_t> keys;      ///< the cache's ids of the tile's keys, first seen first
-    /// (cache key id, sum) per pixel, pixels in row order, keys in first-seen order per pixel.
+    /// (cache key id, sum) per pixel, pixels in row order, each pixel's in increasing cache id
+    /// (sorted as the pixel ends, so that assembling has a pixel to sort only where the log's
+    /// ids are in another order than the cache's).
     std::vector<std::pair<std::uint32_t, LogValue>> entries;
     std::vector<std::size_t> pixel_begin;
     std::vector<float> alpha;
@@ -150,18 +152,22 @@ private:
     }
     void add_step(Prefix prefix, KindId kind, bool emitter, std::uint32_t value);
     Prefix extend_new(Prefix prefix, KindId kind);
+    Prefix add_prefix(const std::vector<KindId>& words);
     Prefix intern(const std::vector<KindId>& words);
     std::uint32_t key_new(Prefix prefix, KindId emitter);
     void start_pixel(int x, int y);
+    void sort_pixel();
     void new_entry(std::uint32_t id, LogValue value);
 
     int m_k;
     // Interned prefixes, each as the u16 words encode_key() writes for its key up to (not
     // including) the emitter, all in one array: prefix p's are [m_prefix_at[p],
-    // m_prefix_at[p + 1]). Found by content through m_prefix_ids, a table of (hash, id).
+    // m_prefix_at[p + 1]). Those that more than one prefix extends to (a middle of two or more
+    // vertices; extend_new) are found by content through m_prefix_ids, a table of (hash, id).
     std::vector<KindId> m_prefix_words;
     std::vector<std::uint32_t> m_prefix_at;
     std::vector<std::pair<std::uint32_t, Prefix>> m_prefix_ids;  ///< kNoPrefix: free
+    std::size_t m_interned = 0;                                  ///< prefixes in m_prefix_ids
     std::vector<KindId> m_words;                                 ///< scratch for extend_new()
     // Keys: their encodings back to back, key k's at [m_key_at[k], m_key_at[k + 1]).
     std::string m_key_bytes;

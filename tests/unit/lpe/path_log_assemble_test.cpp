@@ -1,6 +1,6 @@
 // Tests of assemble_log: the log built from render tiles does not depend on which key caches
-// filled the tiles, in which order the caches met them, nor on the threads that assemble it;
-// and it holds what the contributions add up to, keys numbered by first appearance.
+// filled the tiles, in which order the caches met them (or the tiles), nor on the threads that
+// assemble it; and it holds what the contributions add up to, keys numbered by first appearance.
 #include "lpe/path_log.h"
 
 #include <gtest/gtest.h>
@@ -91,9 +91,16 @@ TEST(PathLogAssembleTest, TheLogDoesNotDependOnTheCachesNorTheThreads) {
     std::vector<PathLogTile> split{{0, 0, 4, 3}, {4, 0, 8, 3}};
     fill(first, split[1], right);
     fill(second, split[0], left);
+    // One cache that fills the second tile first: its ids are not the log's order.
+    PathKeyCache backwards(kK);
+    std::vector<PathLogTile> reversed{{0, 0, 4, 3}, {4, 0, 8, 3}};
+    fill(backwards, reversed[1], right);
+    fill(backwards, reversed[0], left);
     for (int threads : {1, 2, 3}) {
         expect_same(reference, assemble_log(window_info(), single, threads),
                     "one cache, threads " + std::to_string(threads));
+        expect_same(reference, assemble_log(window_info(), reversed, threads),
+                    "one cache, second tile first, threads " + std::to_string(threads));
         expect_same(reference, assemble_log(window_info(), split, threads),
                     "two caches, threads " + std::to_string(threads));
     }

@@ -67,7 +67,7 @@ void fill(PathKeyCache& cache,
 
 // Checks a filled tile against keys encoded from the whole signatures and sums per pixel.
 void expect_tile(const PathLogTile& tile, const std::vector<Contribution>& contributions, int k) {
-    // Expected: key ids in first-seen order, sums per (pixel, key) in first-seen order.
+    // Expected: key ids in first-seen order, sums per (pixel, key).
     std::map<std::string, std::uint32_t> ids;
     std::vector<std::vector<std::pair<std::uint32_t, float>>> expected(12);
     std::vector<KindId> scratch;
@@ -95,16 +95,24 @@ void expect_tile(const PathLogTile& tile, const std::vector<Contribution>& contr
         EXPECT_EQ(ids.at(key), i) << "k " << k << ", key " << i;
         EXPECT_TRUE(first_seen.emplace(tile.keys[i], i).second) << "a key listed twice";
     }
+    // A pixel's entries come in increasing cache id.
     ASSERT_EQ(tile.pixel_count(), expected.size());
     for (std::size_t p = 0; p < expected.size(); ++p) {
         ASSERT_EQ(tile.pixel_begin[p + 1] - tile.pixel_begin[p], expected[p].size())
             << "k " << k << ", pixel " << p;
+        std::map<std::uint32_t, float> sums;  // expected id -> sum
         for (std::size_t e = 0; e < expected[p].size(); ++e) {
             const auto& [id, sum] = tile.entries[tile.pixel_begin[p] + e];
             ASSERT_EQ(first_seen.count(id), 1u) << "an entry's key is not in the tile's list";
-            EXPECT_EQ(first_seen.at(id), expected[p][e].first);
-            EXPECT_EQ(sum.r, expected[p][e].second);
-            EXPECT_EQ(sum.g, 2 * expected[p][e].second);
+            if (e > 0) {
+                EXPECT_LT(tile.entries[tile.pixel_begin[p] + e - 1].first, id) << "pixel " << p;
+            }
+            EXPECT_EQ(sum.g, 2 * sum.r);
+            sums[first_seen.at(id)] = sum.r;
+        }
+        for (const auto& [id, sum] : expected[p]) {
+            ASSERT_EQ(sums.count(id), 1u) << "k " << k << ", pixel " << p << ", key " << id;
+            EXPECT_EQ(sums.at(id), sum) << "k " << k << ", pixel " << p << ", key " << id;
         }
     }
 }
