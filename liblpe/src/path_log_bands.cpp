@@ -49,11 +49,11 @@ struct BandEntries {
     int mantissa_bits = kFullMantissaBits;  ///< the values are written rounded to this
 };
 
-std::string encode_planes(int y, int y_end, const BandEntries& band) {
+void encode_planes(int y, int y_end, const BandEntries& band, std::string& out) {
     const std::size_t n_pixels = band.pixels;
     const std::uint64_t first = band.offsets[0];
     const std::size_t n = std::size_t(band.offsets[n_pixels] - first);
-    std::string out(kBandHeaderV2 + 8 * n_pixels + 16 * n, '\0');
+    out.resize(kBandHeaderV2 + 8 * n_pixels + 16 * n);  // every byte is written below
     char* at = store_u32(out.data(), std::uint32_t(y));
     at = store_u32(at, std::uint32_t(y_end));
     at = store_u32(at, std::uint32_t(n & 0xFFFFFFFFu));
@@ -85,7 +85,6 @@ std::string encode_planes(int y, int y_end, const BandEntries& band) {
             scatter_word(rgb, 3 * n, 2 * n + i, bits_of(v.b) ^ r);
         }
     }
-    return out;
 }
 
 }  // namespace
@@ -107,7 +106,7 @@ void canonicalize_pixel(std::vector<std::pair<std::uint32_t, LogValue>>& entries
     entries.resize(kept);
 }
 
-std::string encode_band_v2(const PathLog& log, int y, int y_end) {
+void encode_band_v2(const PathLog& log, int y, int y_end, std::string& out) {
     const std::size_t width = std::size_t(log.info.window_width());
     const std::size_t first = std::size_t(y - log.info.y0) * width;
     const std::size_t last = std::size_t(y_end - log.info.y0) * width;
@@ -118,10 +117,11 @@ std::string encode_band_v2(const PathLog& log, int y, int y_end) {
         }
     }
     if (in_order) {
-        return encode_planes(
-            y, y_end,
-            {last - first, &log.offsets[first], &log.alpha[first], log.entry_keys.data(),
-             log.entry_values.data(), log.info.mantissa_bits});
+        encode_planes(y, y_end,
+                      {last - first, &log.offsets[first], &log.alpha[first], log.entry_keys.data(),
+                       log.entry_values.data(), log.info.mantissa_bits},
+                      out);
+        return;
     }
     // A log not in the in-memory order: a canonical copy of the band.
     std::vector<std::uint64_t> offsets{0};
@@ -139,9 +139,10 @@ std::string encode_band_v2(const PathLog& log, int y, int y_end) {
         }
         offsets.push_back(keys.size());
     }
-    return encode_planes(y, y_end,
-                         {last - first, offsets.data(), &log.alpha[first], keys.data(),
-                          values.data(), log.info.mantissa_bits});
+    encode_planes(y, y_end,
+                  {last - first, offsets.data(), &log.alpha[first], keys.data(), values.data(),
+                   log.info.mantissa_bits},
+                  out);
 }
 
 bool read_band_shape_v2(std::string_view raw, std::size_t width, BandShape& shape) {

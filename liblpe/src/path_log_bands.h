@@ -14,10 +14,11 @@ namespace lpe::log_io {
 /// The fixed part of a version-2 band: y0, y1 (u32 each) and the entry count (u64).
 constexpr std::size_t kBandHeaderV2 = 16;
 
-/// Rows [y, y_end) of the window in the version-2 layout. Each pixel's entries are written in
-/// increasing key order; a pixel that is not in that order already (a PathLog built by hand) is
-/// sorted, and repeated keys summed. Throws std::bad_alloc when memory runs out.
-std::string encode_band_v2(const PathLog& log, int y, int y_end);
+/// Rows [y, y_end) of the window in the version-2 layout, into `out` (its storage reused). Each
+/// pixel's entries are written in increasing key order; a pixel that is not in that order
+/// already (a PathLog built by hand) is sorted, and repeated keys summed. Throws std::bad_alloc
+/// when memory runs out.
+void encode_band_v2(const PathLog& log, int y, int y_end, std::string& out);
 
 /// What a version-2 band's header says: its rows and entries.
 struct BandShape {

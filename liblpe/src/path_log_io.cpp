@@ -64,6 +64,50 @@ std::string whole_file(const std::string& path, bool& ok, ProgressCounter& progr
     return bytes;
 }
 
+// The bands a window has.
+std::size_t band_count(const PathLogInfo& info) {
+    return std::size_t(std::max(0, (info.y1 - info.y0 + kBandRows - 1) / kBandRows));
+}
+
+// Writes the log's bands to `out` a group at a time: compressed in parallel on up to `nthreads`
+// threads, each into a buffer of its own, then written in band order, so that the bytes do not
+// depend on the threads. The next group reuses the buffers: the writer holds a few bands, not
+// the whole file, and does not take fresh memory (and its page faults) band after band. Adds the
+// bands' entries to `total`; false when memory runs out.
+bool write_bands(const PathLog& log, int nthreads, std::ofstream& out, std::uint64_t& total) {
+    const PathLogInfo& info = log.info;
+    const std::size_t bands = band_count(info);
+    const std::size_t threads =
+        std::size_t(nthreads > 0 ? nthreads : tbb::this_task_arena::max_concurrency());
+    const std::size_t group = std::min(bands, 2 * std::max<std::size_t>(threads, 1));
+    std::vector<std::string> raw(group), sections(group);
+    for (std::size_t first = 0; first < bands; first += group) {
+        const std::size_t n = std::min(group, bands - first);
+        std::vector<std::uint64_t> entries(n, 0);
+        std::atomic<bool> failed{false};
+        parallel_for_each(n, nthreads, [&](std::size_t i) {
+            // Nothing may throw out of a TBB task: a failed allocation ends the write.
+            try {
+                const int y = info.y0 + int(first + i) * kBandRows;
+                encode_band_v2(log, y, std::min(y + kBandRows, info.y1), raw[i]);
+                Reader shape(std::string_view(raw[i]).substr(8, 8));
+                shape.u64(entries[i]);
+                encode_section("TILE", raw[i], Codec::Zstd, kZstdLevel, sections[i]);
+            } catch (const std::bad_alloc&) {
+                failed = true;
+            }
+        });
+        if (failed) {
+            return false;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            out.write(sections[i].data(), std::streamsize(sections[i].size()));
+            total += entries[i];
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& path, int nthreads) {
@@ -74,62 +118,45 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
                                     + std::to_string(kMinMantissaBits) + " to "
                                     + std::to_string(kFullMantissaBits))};
     }
-    const std::size_t band_count =
-        std::size_t(std::max(0, (info.y1 - info.y0 + kBandRows - 1) / kBandRows));
-    std::vector<std::string> bands(band_count);
-    std::vector<std::uint64_t> band_entries(bands.size(), 0);
-    std::atomic<bool> failed{false};
-    parallel_for_each(bands.size(), nthreads, [&](std::size_t b) {
-        // Nothing may throw out of a TBB task: a failed allocation ends the write with an error.
-        try {
-            const int y = info.y0 + int(b) * kBandRows;
-            const std::string raw = encode_band_v2(log, y, std::min(y + kBandRows, info.y1));
-            Reader shape(std::string_view(raw).substr(8, 8));
-            shape.u64(band_entries[b]);
-            bands[b] = encode_section("TILE", raw, Codec::Zstd, kZstdLevel);
-        } catch (const std::bad_alloc&) {
-            failed = true;
-        }
-    });
-    if (failed) {
-        return {log_error(path, "cannot write: out of memory")};
-    }
     std::string head(kMagicPrefix, sizeof kMagicPrefix);
     head += char('0' + kWrittenVersion);
     head += '\n';
-    std::string tail;
     try {
         head += encode_section("INFO", info_payload(info, kWrittenVersion), Codec::Zstd);
         head += encode_section("KIND", kind_payload(info), Codec::Zstd);
         head += encode_section("KEYS", key_payload(log.keys), Codec::Zstd);
-        std::uint64_t total = 0;
-        for (std::uint64_t n : band_entries) {
-            total += n;
-        }
-        std::string end;
-        put_u64(end, total);
-        put_u32(end, std::uint32_t(bands.size()));
-        tail = encode_section("END ", end, Codec::Zstd);
     } catch (const std::bad_alloc&) {
         return {log_error(path, "cannot write: out of memory")};
     }
-
     if (const std::optional<std::string> problem = output_path_problem(path)) {
         return {log_error(path, *problem)};
     }
     const std::filesystem::path temporary = temporary_output_path(path, ".partial");
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out.write(head.data(), std::streamsize(head.size()));
-        for (const std::string& band : bands) {
-            out.write(band.data(), std::streamsize(band.size()));
-        }
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    const auto give_up = [&](const std::string& why) {
+        out.close();
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        return std::vector<Diagnostic>{log_error(path, "cannot write: " + why)};
+    };
+    out.write(head.data(), std::streamsize(head.size()));
+
+    std::uint64_t total = 0;
+    if (!write_bands(log, nthreads, out, total)) {
+        return give_up("out of memory");
+    }
+    try {
+        std::string end;
+        put_u64(end, total);
+        put_u32(end, std::uint32_t(band_count(info)));
+        const std::string tail = encode_section("END ", end, Codec::Zstd);
         out.write(tail.data(), std::streamsize(tail.size()));
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            return {log_error(path, "cannot write: " + std::string(std::strerror(errno)))};
-        }
+    } catch (const std::bad_alloc&) {
+        return give_up("out of memory");
+    }
+    out.close();
+    if (!out) {
+        return give_up(std::strerror(errno));
     }
     if (const std::optional<std::string> why = move_into_place(temporary, path)) {
         return {log_error(path, *why)};

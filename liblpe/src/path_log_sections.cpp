@@ -100,13 +100,21 @@ bool Reader::string(std::string& out) {
 }
 
 std::string encode_section(const char tag[4], std::string_view raw, Codec codec, int zstd_level) {
+    std::string out;
+    encode_section(tag, raw, codec, zstd_level, out);
+    return out;
+}
+
+void encode_section(
+    const char tag[4], std::string_view raw, Codec codec, int zstd_level, std::string& out) {
     std::size_t bound = 0;
     if (codec == Codec::Zlib) {
         bound = compressBound(uLong(raw.size()));
     } else {
         bound = ZSTD_compressBound(raw.size());
     }
-    std::string out(kSectionHeader + bound + 8, '\0');
+    // Every byte up to the stream's end is written below; resize() keeps the storage.
+    out.resize(kSectionHeader + bound + 8);
     char* stream = out.data() + kSectionHeader;
     std::size_t stored = bound;
     if (codec == Codec::Zlib) {
@@ -140,7 +148,6 @@ std::string encode_section(const char tag[4], std::string_view raw, Codec codec,
     const std::uint32_t stored_crc = checksum(out);
     put_u32(out, checksum(raw));
     put_u32(out, stored_crc);
-    return out;
 }
 
 bool find_section(const std::string& path,

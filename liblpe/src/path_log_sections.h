@@ -36,6 +36,9 @@ std::string encode_section(const char tag[4],
                            std::string_view raw,
                            Codec codec,
                            int zstd_level = 1);
+/// The same into `out`, whose storage is reused (a writer compressing band after band).
+void encode_section(
+    const char tag[4], std::string_view raw, Codec codec, int zstd_level, std::string& out);
 
 /// A section found in the file, not yet inflated.
 struct SectionView {
