@@ -176,8 +176,8 @@ def deep_table(deep):
                              r["keys_exact"], r["values_max_rel"], r["underflows"],
                              r["flatten_max_rel"]])
     return table(["log", "format", "entries", "MB", "of which tables MB", "B/px", "B/entry",
-                  "write s", "read s", "keys exact", "entry error / pixel", "entries underflowed",
-                  "flatten vs beauty (rel)"], body)
+                  "write CPU s", "read CPU s", "keys exact", "entry error / pixel",
+                  "entries underflowed", "flatten vs beauty (rel)"], body)
 
 
 def corruption_table(corruption):
@@ -196,7 +196,7 @@ def encoding_table(encoding):
 
 
 def codec_table(codec):
-    body = [[r["log"].replace(".lpl", ""), r["layout"], r["codec"], r["band_bytes_per_pixel"],
+    body = [[Path(r["log"]).stem, r["layout"], r["codec"], r["band_bytes_per_pixel"],
              r["compress_cpu_s"], r["decompress_cpu_s"]] for r in codec if "cornell" in r["log"]]
     return table(["log", "band layout", "codec", "band B/px", "compress CPU s",
                   "decompress CPU s"], body)
