@@ -11,6 +11,8 @@
 #include "lpe/output_file.h"
 #include "lpe/path_log.h"
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -69,43 +71,42 @@ std::size_t band_count(const PathLogInfo& info) {
     return std::size_t(std::max(0, (info.y1 - info.y0 + kBandRows - 1) / kBandRows));
 }
 
-// Writes the log's bands to `out` a group at a time: compressed in parallel on up to `nthreads`
-// threads, each into a buffer of its own, then written in band order, so that the bytes do not
-// depend on the threads. The next group reuses the buffers: the writer holds a few bands, not
-// the whole file, and does not take fresh memory (and its page faults) band after band. Adds the
-// bands' entries to `total`; false when memory runs out.
-bool write_bands(const PathLog& log, int nthreads, std::ofstream& out, std::uint64_t& total) {
+// The log's bands as TILE sections, compressed in parallel on up to `nthreads` threads (each band
+// its own frame, so the bytes do not depend on the threads). Each thread encodes and compresses
+// in buffers of its own that it reuses band after band, and a band keeps only its section's
+// bytes: fresh memory for each band's planes and for Zstandard's bound, zero-filled and then
+// page-faulted in, cost a tenth of the write's CPU time (bench/README.md).
+// Adds the bands' entries to `total`; false when memory runs out.
+bool compress_bands(const PathLog& log,
+                    int nthreads,
+                    std::vector<std::string>& bands,
+                    std::uint64_t& total) {
     const PathLogInfo& info = log.info;
-    const std::size_t bands = band_count(info);
-    const std::size_t threads =
-        std::size_t(nthreads > 0 ? nthreads : tbb::this_task_arena::max_concurrency());
-    const std::size_t group = std::min(bands, 2 * std::max<std::size_t>(threads, 1));
-    std::vector<std::string> raw(group), sections(group);
-    for (std::size_t first = 0; first < bands; first += group) {
-        const std::size_t n = std::min(group, bands - first);
-        std::vector<std::uint64_t> entries(n, 0);
-        std::atomic<bool> failed{false};
-        parallel_for_each(n, nthreads, [&](std::size_t i) {
-            // Nothing may throw out of a TBB task: a failed allocation ends the write.
-            try {
-                const int y = info.y0 + int(first + i) * kBandRows;
-                encode_band_v2(log, y, std::min(y + kBandRows, info.y1), raw[i]);
-                Reader shape(std::string_view(raw[i]).substr(8, 8));
-                shape.u64(entries[i]);
-                encode_section("TILE", raw[i], Codec::Zstd, kZstdLevel, sections[i]);
-            } catch (const std::bad_alloc&) {
-                failed = true;
-            }
-        });
-        if (failed) {
-            return false;
+    bands.assign(band_count(info), std::string());
+    std::vector<std::uint64_t> entries(bands.size(), 0);
+    struct Scratch {
+        std::string raw, section;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    std::atomic<bool> failed{false};
+    parallel_for_each(bands.size(), nthreads, [&](std::size_t b) {
+        // Nothing may throw out of a TBB task: a failed allocation ends the write.
+        try {
+            Scratch& mine = scratch.local();
+            const int y = info.y0 + int(b) * kBandRows;
+            encode_band_v2(log, y, std::min(y + kBandRows, info.y1), mine.raw);
+            Reader shape(std::string_view(mine.raw).substr(8, 8));
+            shape.u64(entries[b]);
+            encode_section("TILE", mine.raw, Codec::Zstd, kZstdLevel, mine.section);
+            bands[b] = mine.section;
+        } catch (const std::bad_alloc&) {
+            failed = true;
         }
-        for (std::size_t i = 0; i < n; ++i) {
-            out.write(sections[i].data(), std::streamsize(sections[i].size()));
-            total += entries[i];
-        }
+    });
+    for (const std::uint64_t n : entries) {
+        total += n;
     }
-    return true;
+    return !failed;
 }
 
 }  // namespace
@@ -132,6 +133,11 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
         return {log_error(path, *problem)};
     }
     const std::filesystem::path temporary = temporary_output_path(path, ".partial");
+    std::vector<std::string> bands;
+    std::uint64_t total = 0;
+    if (!compress_bands(log, nthreads, bands, total)) {
+        return {log_error(path, "cannot write: out of memory")};
+    }
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     const auto give_up = [&](const std::string& why) {
         out.close();
@@ -140,10 +146,8 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
         return std::vector<Diagnostic>{log_error(path, "cannot write: " + why)};
     };
     out.write(head.data(), std::streamsize(head.size()));
-
-    std::uint64_t total = 0;
-    if (!write_bands(log, nthreads, out, total)) {
-        return give_up("out of memory");
+    for (const std::string& band : bands) {
+        out.write(band.data(), std::streamsize(band.size()));
     }
     try {
         std::string end;
