@@ -5,7 +5,8 @@
 #
 #   bench/log_size/run.sh              # everything from scratch (about 50 min on 2 busy cores)
 #   bench/log_size/run.sh --resume     # reuse renders already in results/log_size/runs/
-#   bench/log_size/run.sh --from STEP  # keep the output directory and rerun from STEP on:
+#   bench/log_size/run.sh --from STEP  # rerun from STEP on, keeping the output directory
+#                                      # (but --from sweep starts it afresh, as without flags):
 #                                      # sweep, reader, keys, deep, encoding, codec, damage, plots
 #                                      # (e.g. --from deep: the comparisons on the kept logs)
 #

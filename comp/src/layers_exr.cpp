@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace lpe::comp {
@@ -69,13 +70,21 @@ struct Window {
 
 // The window that holds every part's data window. Parts may each have their own (Arnold's
 // autocrop writes each AOV's bounding box); Nuke reads them into the union, and so does lpe.
+// A part with no colour channel (ids only) adds no pixels, so it does not widen the union.
 Window union_window(const std::vector<exr::ExrPart>& parts) {
-    Window w{parts.front().x0, parts.front().y0, parts.front().x1, parts.front().y1};
+    std::optional<Window> w;
     for (const exr::ExrPart& part : parts) {
-        w.x0 = std::min(w.x0, part.x0), w.y0 = std::min(w.y0, part.y0);
-        w.x1 = std::max(w.x1, part.x1), w.y1 = std::max(w.y1, part.y1);
+        if (part.channels.empty()) {
+            continue;
+        }
+        if (!w) {
+            w = Window{part.x0, part.y0, part.x1, part.y1};
+        }
+        w->x0 = std::min(w->x0, part.x0), w->y0 = std::min(w->y0, part.y0);
+        w->x1 = std::max(w->x1, part.x1), w->y1 = std::max(w->y1, part.y1);
     }
-    return w;
+    const exr::ExrPart& first = parts.front();
+    return w ? *w : Window{first.x0, first.y0, first.x1, first.y1};
 }
 
 // Copies channel `c` of `part` into `target`, `stride` floats a pixel over `window`'s rows;
@@ -210,6 +219,13 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
         return file_error(path, "the parts' data windows span " + std::to_string(window.width())
                                     + "x" + std::to_string(window.height())
                                     + " pixels, too large to read");
+    }
+    // The previews fill the display window: the same bound, so that a header claiming a huge
+    // one is refused here rather than failing an allocation after the EXRs are written.
+    if (double(first.full_width) * double(first.full_height) * 3.0 > double(std::size_t(1) << 31)) {
+        return file_error(path, "claims a display window of " + std::to_string(first.full_width)
+                                    + "x" + std::to_string(first.full_height)
+                                    + " pixels, too large to show");
     }
     const int width = window.width(), height = window.height();
     LayersImage result;

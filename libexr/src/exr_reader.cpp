@@ -64,6 +64,10 @@ bool ends_early(const std::string& message) {
 // Why the file is no EXR at all (missing, empty, another format), or nothing. EXR files start
 // with the magic number 76 2f 31 01.
 std::optional<std::string> not_an_exr(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        return std::string("is a directory, not an EXR image");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         return "cannot open: " + std::string(std::strerror(errno));
@@ -110,7 +114,11 @@ std::string pixel_problem(const std::string& path,
     } catch (const std::exception&) {
         // first_bad is the block that failed
     }
-    first_bad = std::min(first_bad, part.y1 - 1);
+    if (first_bad >= part.y1) {
+        // Every block read on its own: no row to blame, only the first read's reason.
+        return (ends_early(message) ? "is truncated: " : "is damaged: ") + part_text(part, index)
+               + " cannot be read (" + reason(message, path) + ")";
+    }
     if (ends_early(message)) {
         return "is truncated: rows " + std::to_string(first_bad) + " to "
                + std::to_string(part.y1 - 1) + " of " + part_text(part, index)
@@ -166,6 +174,9 @@ std::optional<std::string> read_exr_parts(const std::string& path, std::vector<E
         const std::size_t width = std::size_t(part.x1 - part.x0);
         const std::size_t height = std::size_t(part.y1 - part.y0);
         const std::size_t n = part.channels.size();
+        if (n == 0) {
+            continue;  // only set-aside channels (ids, subsampled chroma): no pixels to read
+        }
         // A damaged header may claim any window: refuse what no lpe frame could be before
         // allocating it (2^31 floats, 8 GiB).
         if (double(width) * double(height) * double(std::max<std::size_t>(n, 1))

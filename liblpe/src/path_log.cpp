@@ -122,7 +122,11 @@ PathLog assemble_log(PathLogInfo info, const std::vector<PathLogTile>& tiles, in
                                           + std::size_t(x - tile.x0);
                 const std::size_t p =
                     std::size_t(y - log.info.y0) * width + std::size_t(x - log.info.x0);
-                by_pixel[p] = {t, local};
+                if (tile.cache != nullptr) {
+                    // A tile no cache began (a render stopped before it) has nothing to copy
+                    // and no cache whose ids could be mapped.
+                    by_pixel[p] = {t, local};
+                }
                 log.alpha[p] = tile.alpha[local];
                 log.offsets[p + 1] = tile.pixel_begin[local + 1] - tile.pixel_begin[local];
             }

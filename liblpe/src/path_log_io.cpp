@@ -145,6 +145,9 @@ std::vector<Diagnostic> write_path_log(const PathLog& log, const std::string& pa
         std::filesystem::remove(temporary, ignored);
         return std::vector<Diagnostic>{log_error(path, "cannot write: " + why)};
     };
+    if (!out) {
+        return give_up(std::strerror(errno));  // errno of the open itself, read at once
+    }
     out.write(head.data(), std::streamsize(head.size()));
     for (const std::string& band : bands) {
         out.write(band.data(), std::streamsize(band.size()));

@@ -14,6 +14,7 @@
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -26,10 +27,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Per process, removed at its exit: two builds running their suites on one machine must not
+// share files.
 std::string scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / "lpe_exr_inputs_test";
-    fs::create_directories(dir);
-    return (dir / name).string();
+    struct Directory {
+        fs::path path =
+            fs::temp_directory_path() / ("lpe_exr_inputs_test_" + std::to_string(::getpid()));
+        ~Directory() {
+            std::error_code ignored;
+            fs::remove_all(path, ignored);
+        }
+    };
+    static const Directory dir;
+    fs::create_directories(dir.path);
+    return (dir.path / name).string();
 }
 
 using Box = Imath::Box2i;
@@ -246,6 +257,54 @@ TEST(ExrChannels, UintChannelsAreSetAsideAndReported) {
     EXPECT_EQ(image->layers[0].image.pixel(5, 3)[2], ramp("diffuse.B", 5, 3));
 }
 
+TEST(ExrParts, APartOfIdsOnlyIsSkippedAndWidensNothing) {
+    // An id AOV in a part of its own (uint channels only, its own small window): the file reads,
+    // the ids are listed as skipped, and the data window is the colour parts' alone.
+    const std::string path = scratch("id_part.exr");
+    const Box display({0, 0}, {7, 5}), colour({1, 1}, {6, 4}), ids({5, 3}, {7, 5});
+    Imf::Header beauty = part_header(display, colour, {"B", "G", "R"}, "rgba");
+    Imf::Header id_part(display, ids);
+    id_part.channels().insert("id", Imf::Channel(Imf::UINT));
+    id_part.setType(Imf::SCANLINEIMAGE);
+    id_part.setName("ids");
+    {
+        const Imf::Header headers[] = {beauty, id_part};
+        Imf::MultiPartOutputFile file(path.c_str(), headers, 2);
+        std::vector<std::vector<float>> planes;
+        Imf::OutputPart colour_part(file, 0);
+        colour_part.setFrameBuffer(fill(beauty, ramp, planes));
+        colour_part.writePixels(4);
+        std::vector<unsigned int> values(9, 3u);
+        Imf::FrameBuffer buffer;
+        buffer.insert("id", Imf::Slice::Make(Imf::UINT, values.data(), ids, sizeof(unsigned int),
+                                             3 * sizeof(unsigned int)));
+        Imf::OutputPart id_out(file, 1);
+        id_out.setFrameBuffer(buffer);
+        id_out.writePixels(3);
+    }
+    Expected<LayersImage> image = read_layers_exr(path);
+    ASSERT_TRUE(image) << image.errors().front().message;
+    EXPECT_EQ(image->skipped, std::vector<std::string>{"id"});
+    EXPECT_EQ(image->frame.x0, 1);
+    EXPECT_EQ(image->frame.y0, 1);
+    EXPECT_EQ(image->beauty.width, 6);
+    EXPECT_EQ(image->beauty.height, 4);
+    EXPECT_EQ(image->beauty.pixel(0, 0)[0], ramp("R", 1, 1));
+}
+
+TEST(ExrWindows, AHugeDisplayWindowIsRefusedBeforeAnythingIsAllocated) {
+    // Four pixels of data in a display window no preview could hold: refused on reading, with
+    // the file named, not an allocation failure after the EXRs are written.
+    const std::string path = scratch("huge_display.exr");
+    write_parts(path,
+                {part_header(Box({0, 0}, {199999, 199999}), Box({0, 0}, {1, 1}), {"B", "G", "R"})},
+                {ramp});
+    Expected<LayersImage> image = read_layers_exr(path);
+    ASSERT_FALSE(image);
+    EXPECT_EQ(image.errors().front().message,
+              path + ": claims a display window of 200000x200000 pixels, too large to show");
+}
+
 // A tiled file, one level or mipmapped: the level-0 pixels are read, the smaller levels
 // (filled with another value here) are not.
 void write_tiled(const std::string& path, Imf::LevelMode mode) {
@@ -369,6 +428,12 @@ TEST(ExrDamage, TruncatedOrDamagedFilesSayWhatAndWhereInOneLine) {
     ASSERT_FALSE(c);
     EXPECT_EQ(c.errors().front().message,
               png + ": is not an EXR image (it does not start with EXR's magic number)");
+
+    const std::string directory = scratch("a_directory.exr");
+    fs::create_directories(directory);
+    Expected<LayersImage> e = read_layers_exr(directory);
+    ASSERT_FALSE(e);
+    EXPECT_EQ(e.errors().front().message, directory + ": is a directory, not an EXR image");
 }
 
 }  // namespace

@@ -135,5 +135,34 @@ TEST(PathLogAssembleTest, TheLogDoesNotDependOnTheCachesNorTheThreads) {
     }
 }
 
+// A render stopped early (Ctrl-C) leaves tiles no cache began: they hold nothing, whether no
+// tile was begun at all or some were.
+TEST(PathLogAssembleTest, TilesNoCacheBeganAreEmptyPixels) {
+    const std::vector<PathLogTile> none{{0, 0, 4, 3}, {4, 0, 8, 3}};
+    for (int threads : {1, 2}) {
+        const PathLog log = assemble_log(window_info(), none, threads);
+        EXPECT_TRUE(log.keys.empty());
+        EXPECT_EQ(log.offsets, std::vector<std::uint64_t>(25, 0));
+        EXPECT_EQ(log.alpha, std::vector<float>(24, 0.0f));
+    }
+
+    std::mt19937 rng(5);
+    const std::vector<Contribution> right = random_paths(rng, 4);
+    PathKeyCache cache(kK);
+    std::vector<PathLogTile> half{{0, 0, 4, 3}, {4, 0, 8, 3}};
+    fill(cache, half[1], right);
+    const PathLog log = assemble_log(window_info(), half, 2);
+    std::size_t entries_right = 0;
+    for (std::size_t p = 0; p < 24; ++p) {
+        const std::uint64_t n = log.offsets[p + 1] - log.offsets[p];
+        if (p % 8 < 4) {
+            EXPECT_EQ(n, 0u) << "pixel " << p << " of the tile no cache began";
+        }
+        entries_right += n;
+    }
+    EXPECT_EQ(entries_right, half[1].entries.size());
+    EXPECT_FALSE(log.keys.empty());
+}
+
 }  // namespace
 }  // namespace lpe

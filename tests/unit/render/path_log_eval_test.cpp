@@ -190,16 +190,18 @@ TEST(PathLogEvalTest, CertifyingReportsEveryKeyAndChangesNoVerdict) {
     const std::vector<CompiledExpression> expressions = many_expressions();
     const KeyVerdicts unwatched(log, pointers(expressions), 2);
     std::mutex mutex;
-    std::uint64_t largest = 0, last_total = 0;
+    std::uint64_t largest = 0, last_total = 0, calls = 0;
     const ProgressFn watcher = [&](std::uint64_t done, std::uint64_t total) {
         const std::lock_guard<std::mutex> lock(mutex);
         EXPECT_LE(done, total);
         largest = std::max(largest, done);
         last_total = total;
+        ++calls;
     };
     const KeyVerdicts watched(log, pointers(expressions), 2, watcher);
     EXPECT_EQ(largest, log.keys.size());
     EXPECT_EQ(last_total, log.keys.size());
+    EXPECT_GE(calls, 2u);  // the keys' own reports, not only the closing one
     for (std::size_t k = 0; k < log.keys.size(); ++k) {
         for (std::size_t j = 0; j < expressions.size(); ++j) {
             ASSERT_EQ(unwatched.verdict(k, j), watched.verdict(k, j)) << "key " << k << ", " << j;
