@@ -162,24 +162,38 @@ TEST(PathLogEvalTest, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_TRUE(same_bits(log_beauty(log, 1), log_beauty(log, 2)));
 }
 
+// What a ProgressFn heard, from any thread: never past the total, and more than the closing
+// report alone (which would reach the total even if no unit of work were counted).
+class ProgressWatcher {
+public:
+    ProgressFn callback() {
+        return [this](std::uint64_t done, std::uint64_t total) {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            EXPECT_LE(done, total);
+            m_largest = std::max(m_largest, done);
+            m_last_total = total;
+            ++m_calls;
+        };
+    }
+    void expect_ended_at(std::uint64_t total) const {
+        EXPECT_EQ(m_largest, total);
+        EXPECT_EQ(m_last_total, total);
+        EXPECT_GE(m_calls, 2u);
+    }
+
+private:
+    std::mutex m_mutex;
+    std::uint64_t m_largest = 0, m_last_total = 0, m_calls = 0;
+};
+
 TEST(PathLogEvalTest, ProgressCountsEveryRowOnceAndChangesNothing) {
     const PathLog log = short_prefix_log();
     const std::vector<CompiledExpression> expressions = many_expressions();
     const std::vector<LogAov> unwatched = evaluate_log(log, pointers(expressions), 2);
-    std::mutex mutex;
-    std::uint64_t largest = 0, calls = 0, last_total = 0;
-    const ProgressFn watcher = [&](std::uint64_t done, std::uint64_t total) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        EXPECT_LE(done, total);
-        largest = std::max(largest, done);
-        last_total = total;
-        ++calls;
-    };
-    const std::vector<LogAov> watched = evaluate_log(log, pointers(expressions), 2, watcher);
-    const std::uint64_t rows = std::uint64_t(log.info.window_height());
-    EXPECT_EQ(largest, rows);
-    EXPECT_EQ(last_total, rows);
-    EXPECT_GE(calls, 2u);
+    ProgressWatcher watcher;
+    const std::vector<LogAov> watched =
+        evaluate_log(log, pointers(expressions), 2, watcher.callback());
+    watcher.expect_ended_at(std::uint64_t(log.info.window_height()));
     for (std::size_t i = 0; i < expressions.size(); ++i) {
         expect_identical(unwatched[i], watched[i], expressions[i].expression().source);
     }
@@ -189,19 +203,9 @@ TEST(PathLogEvalTest, CertifyingReportsEveryKeyAndChangesNoVerdict) {
     const PathLog log = short_prefix_log();
     const std::vector<CompiledExpression> expressions = many_expressions();
     const KeyVerdicts unwatched(log, pointers(expressions), 2);
-    std::mutex mutex;
-    std::uint64_t largest = 0, last_total = 0, calls = 0;
-    const ProgressFn watcher = [&](std::uint64_t done, std::uint64_t total) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        EXPECT_LE(done, total);
-        largest = std::max(largest, done);
-        last_total = total;
-        ++calls;
-    };
-    const KeyVerdicts watched(log, pointers(expressions), 2, watcher);
-    EXPECT_EQ(largest, log.keys.size());
-    EXPECT_EQ(last_total, log.keys.size());
-    EXPECT_GE(calls, 2u);  // the keys' own reports, not only the closing one
+    ProgressWatcher watcher;
+    const KeyVerdicts watched(log, pointers(expressions), 2, watcher.callback());
+    watcher.expect_ended_at(log.keys.size());
     for (std::size_t k = 0; k < log.keys.size(); ++k) {
         for (std::size_t j = 0; j < expressions.size(); ++j) {
             ASSERT_EQ(unwatched.verdict(k, j), watched.verdict(k, j)) << "key " << k << ", " << j;
