@@ -229,8 +229,11 @@ Expected<LayersImage> read_layers_exr(const std::string& path) {
     }
     const int width = window.width(), height = window.height();
     LayersImage result;
-    result.frame = Frame{first.full_width, first.full_height, window.x0,
-                         window.y0,        first.full_x0,     first.full_y0};
+    // By name: Frame's fields list the data window's origin between the display window's size
+    // and origin.
+    result.frame.full_width = first.full_width, result.frame.full_height = first.full_height;
+    result.frame.full_x0 = first.full_x0, result.frame.full_y0 = first.full_y0;
+    result.frame.x0 = window.x0, result.frame.y0 = window.y0;
     result.colour_space = tagged_colour_space(first);
     if (const auto samples = first.ints.find("lpe:samples"); samples != first.ints.end()) {
         result.samples = samples->second;
