@@ -102,6 +102,14 @@ void write_parts(const std::string& path,
     }
 }
 
+// The image read holds exactly the file coordinates of `data`, the window its pixels are in.
+void expect_data_window(const LayersImage& image, const Box& data) {
+    EXPECT_EQ(image.frame.x0, data.min.x);
+    EXPECT_EQ(image.frame.y0, data.min.y);
+    ASSERT_EQ(image.beauty.width, data.max.x - data.min.x + 1);
+    ASSERT_EQ(image.beauty.height, data.max.y - data.min.y + 1);
+}
+
 struct Windows {
     const char* what;
     Box display, data;
@@ -185,10 +193,7 @@ TEST(ExrParts, EachPartIsPlacedInTheUnionOfTheDataWindows) {
                 {beauty, lighting, gi});
     Expected<LayersImage> image = read_layers_exr(path);
     ASSERT_TRUE(image) << image.errors().front().message;
-    EXPECT_EQ(image->frame.x0, 2);
-    EXPECT_EQ(image->frame.y0, 0);
-    ASSERT_EQ(image->beauty.width, 10);
-    ASSERT_EQ(image->beauty.height, 7);
+    ASSERT_NO_FATAL_FAILURE(expect_data_window(*image, beauty_box));
     const ExrLayer* l = image->find("lighting");
     const ExrLayer* g = image->find("gi");
     ASSERT_TRUE(l && g);
@@ -285,10 +290,7 @@ TEST(ExrParts, APartOfIdsOnlyIsSkippedAndWidensNothing) {
     Expected<LayersImage> image = read_layers_exr(path);
     ASSERT_TRUE(image) << image.errors().front().message;
     EXPECT_EQ(image->skipped, std::vector<std::string>{"id"});
-    EXPECT_EQ(image->frame.x0, 1);
-    EXPECT_EQ(image->frame.y0, 1);
-    EXPECT_EQ(image->beauty.width, 6);
-    EXPECT_EQ(image->beauty.height, 4);
+    ASSERT_NO_FATAL_FAILURE(expect_data_window(*image, colour));
     EXPECT_EQ(image->beauty.pixel(0, 0)[0], ramp("R", 1, 1));
 }
 
@@ -307,8 +309,10 @@ TEST(ExrWindows, AHugeDisplayWindowIsRefusedBeforeAnythingIsAllocated) {
 
 // A tiled file, one level or mipmapped: the level-0 pixels are read, the smaller levels
 // (filled with another value here) are not.
+const Box kTiledWindow({3, 2}, {22, 13});  // 20x12: neither a multiple of the 8x8 tiles
+
 void write_tiled(const std::string& path, Imf::LevelMode mode) {
-    const Box window({3, 2}, {22, 13});  // 20x12: neither a multiple of the 8x8 tiles
+    const Box& window = kTiledWindow;
     Imf::Header header(window, window);
     for (const char* name : {"B", "G", "R", "spec.B", "spec.G", "spec.R"}) {
         header.channels().insert(name, Imf::Channel(Imf::FLOAT));
@@ -334,10 +338,7 @@ TEST(ExrTiles, TiledAndMipmappedFilesReadTheirFullResolution) {
         write_tiled(path, mode);
         Expected<LayersImage> image = read_layers_exr(path);
         ASSERT_TRUE(image) << image.errors().front().message;
-        EXPECT_EQ(image->frame.x0, 3);
-        EXPECT_EQ(image->frame.y0, 2);
-        ASSERT_EQ(image->beauty.width, 20);
-        ASSERT_EQ(image->beauty.height, 12);
+        ASSERT_NO_FATAL_FAILURE(expect_data_window(*image, kTiledWindow));
         const ExrLayer* spec = image->find("spec");
         ASSERT_NE(spec, nullptr);
         for (int y = 0; y < 12; ++y) {

@@ -1,5 +1,6 @@
 // Many expressions evaluated over a log in one pass: each result is, bit for bit, what a plain
 // entry-by-entry evaluation of that expression alone gives, and the same for any thread count.
+#include "progress_record.h"
 #include "test_scenes.h"
 
 #include "lpe/path_log.h"
@@ -10,7 +11,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <mutex>
 
 namespace lpe::render {
 namespace {
@@ -162,38 +162,28 @@ TEST(PathLogEvalTest, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_TRUE(same_bits(log_beauty(log, 1), log_beauty(log, 2)));
 }
 
-// What a ProgressFn heard, from any thread: never past the total, and more than the closing
-// report alone (which would reach the total even if no unit of work were counted).
-class ProgressWatcher {
-public:
-    ProgressFn callback() {
-        return [this](std::uint64_t done, std::uint64_t total) {
-            const std::lock_guard<std::mutex> lock(m_mutex);
-            EXPECT_LE(done, total);
-            m_largest = std::max(m_largest, done);
-            m_last_total = total;
-            ++m_calls;
-        };
+// What a ProgressFn heard: never past the total, ending at it, and more than the closing report
+// alone (which would reach the total even if no unit of work were counted).
+void expect_ended_at(const testing::ProgressRecord& record, std::uint64_t total) {
+    std::uint64_t largest = 0;
+    for (const auto& [done, its_total] : record.calls) {
+        EXPECT_LE(done, its_total);
+        largest = std::max(largest, done);
     }
-    void expect_ended_at(std::uint64_t total) const {
-        EXPECT_EQ(m_largest, total);
-        EXPECT_EQ(m_last_total, total);
-        EXPECT_GE(m_calls, 2u);
-    }
-
-private:
-    std::mutex m_mutex;
-    std::uint64_t m_largest = 0, m_last_total = 0, m_calls = 0;
-};
+    EXPECT_EQ(largest, total);
+    ASSERT_FALSE(record.calls.empty());
+    EXPECT_EQ(record.calls.back().second, total);
+    EXPECT_GE(record.calls.size(), 2u);
+}
 
 TEST(PathLogEvalTest, ProgressCountsEveryRowOnceAndChangesNothing) {
     const PathLog log = short_prefix_log();
     const std::vector<CompiledExpression> expressions = many_expressions();
     const std::vector<LogAov> unwatched = evaluate_log(log, pointers(expressions), 2);
-    ProgressWatcher watcher;
+    testing::ProgressRecord record;
     const std::vector<LogAov> watched =
-        evaluate_log(log, pointers(expressions), 2, watcher.callback());
-    watcher.expect_ended_at(std::uint64_t(log.info.window_height()));
+        evaluate_log(log, pointers(expressions), 2, record.watcher());
+    expect_ended_at(record, std::uint64_t(log.info.window_height()));
     for (std::size_t i = 0; i < expressions.size(); ++i) {
         expect_identical(unwatched[i], watched[i], expressions[i].expression().source);
     }
@@ -203,9 +193,9 @@ TEST(PathLogEvalTest, CertifyingReportsEveryKeyAndChangesNoVerdict) {
     const PathLog log = short_prefix_log();
     const std::vector<CompiledExpression> expressions = many_expressions();
     const KeyVerdicts unwatched(log, pointers(expressions), 2);
-    ProgressWatcher watcher;
-    const KeyVerdicts watched(log, pointers(expressions), 2, watcher.callback());
-    watcher.expect_ended_at(log.keys.size());
+    testing::ProgressRecord record;
+    const KeyVerdicts watched(log, pointers(expressions), 2, record.watcher());
+    expect_ended_at(record, log.keys.size());
     for (std::size_t k = 0; k < log.keys.size(); ++k) {
         for (std::size_t j = 0; j < expressions.size(); ++j) {
             ASSERT_EQ(unwatched.verdict(k, j), watched.verdict(k, j)) << "key " << k << ", " << j;

@@ -1,6 +1,7 @@
 // The .lpl file (docs/pathlog.md 3): what is written reads back exactly, neither the bytes
 // written nor the log read depend on thread counts, version-1 files written by earlier renders
 // still read, and every truncated or damaged file is refused.
+#include "progress_record.h"
 #include "test_scenes.h"
 
 #include "lpe/path_log.h"
@@ -12,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <mutex>
 #include <random>
 
 namespace lpe::render {
@@ -125,17 +125,6 @@ TEST(PathLogFileTest, LogsReadAreTheSameForAnyReaderThreadCount) {
 // What a progress watcher hears while a log is read: counts within the total, the largest one
 // growing with the work, and the total last, once the log has been read and checked. The same
 // log reads whether or not anyone watches.
-struct ProgressRecord {
-    std::mutex mutex;
-    std::vector<std::pair<std::uint64_t, std::uint64_t>> calls;
-    ProgressFn watcher() {
-        return [this](std::uint64_t done, std::uint64_t total) {
-            const std::lock_guard<std::mutex> lock(mutex);
-            calls.emplace_back(done, total);
-        };
-    }
-};
-
 TEST(PathLogFileTest, ReadingReportsItsProgressAndEndsAtTheTotal) {
     RenderSettings s = testing::small_room_settings();
     s.height = 3 * 16 + 5;
@@ -144,7 +133,7 @@ TEST(PathLogFileTest, ReadingReportsItsProgressAndEndsAtTheTotal) {
     ASSERT_TRUE(write_path_log(f.log, path).empty());
     const std::uint64_t size = file_bytes(path).size();
     for (int threads : {1, 2}) {
-        ProgressRecord record;
+        testing::ProgressRecord record;
         Expected<PathLog> back = read_path_log(path, threads, record.watcher());
         ASSERT_TRUE(back.has_value()) << back.errors().front().message;
         expect_same_log(f.log, *back);
@@ -161,7 +150,7 @@ TEST(PathLogFileTest, ReadingReportsItsProgressAndEndsAtTheTotal) {
     std::string bytes = file_bytes(path);
     bytes.resize(bytes.size() - 5);
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-    ProgressRecord record;
+    testing::ProgressRecord record;
     EXPECT_FALSE(read_path_log(path, 1, record.watcher()).has_value());
     for (const auto& [done, total] : record.calls) {
         EXPECT_LT(done, total);
